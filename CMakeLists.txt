@@ -1,0 +1,68 @@
+cmake_minimum_required(VERSION 3.22)
+project(fovea VERSION 0.1.0 LANGUAGES CXX)
+
+# Options default on only when Fovea is the top-level project (fmt/Taskflow habit).
+set(FOVEA_TOP_LEVEL OFF)
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(FOVEA_TOP_LEVEL ON)
+endif()
+option(FOVEA_BUILD_TESTS "Build the test suite" ${FOVEA_TOP_LEVEL})
+option(FOVEA_BUILD_BENCH "Build the benchmarks" ${FOVEA_TOP_LEVEL})
+option(FOVEA_BUILD_FUZZ "Build libFuzzer targets (clang only)" OFF)
+option(FOVEA_WARNINGS_AS_ERRORS "Treat warnings as errors" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+include(GNUInstallDirs)
+# Shared engine: the CLI and out-of-tree operator plugins must see one registry and one runtime.
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+include(cmake/FoveaWarnings.cmake)
+
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(TBB REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(Threads REQUIRED)
+
+# ---- fovea_engine: packets, node contract, registry, graph files, runtime ----
+file(GLOB FOVEA_ENGINE_SOURCES CONFIGURE_DEPENDS engine/*.cpp)
+add_library(fovea_engine SHARED ${FOVEA_ENGINE_SOURCES})
+add_library(fovea::engine ALIAS fovea_engine)
+target_include_directories(fovea_engine PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/fovea>)
+target_link_libraries(fovea_engine PUBLIC opencv_core nlohmann_json::nlohmann_json TBB::tbb
+  PRIVATE spdlog::spdlog Threads::Threads ${CMAKE_DL_LIBS})
+target_include_directories(fovea_engine SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(fovea_engine PUBLIC FOVEA_VERSION="${PROJECT_VERSION}")
+fovea_warnings(fovea_engine)
+
+# ---- fovea_operators: vision operators, one file pair each ----
+file(GLOB_RECURSE FOVEA_OPERATOR_SOURCES CONFIGURE_DEPENDS operators/*.cpp)
+add_library(fovea_operators SHARED ${FOVEA_OPERATOR_SOURCES})
+add_library(fovea::operators ALIAS fovea_operators)
+target_link_libraries(fovea_operators PUBLIC fovea_engine
+  PRIVATE opencv_imgproc opencv_imgcodecs opencv_videoio spdlog::spdlog)
+fovea_warnings(fovea_operators)
+
+# ---- fovea CLI ----
+file(GLOB FOVEA_TOOL_SOURCES CONFIGURE_DEPENDS tools/*.cpp)
+add_executable(fovea ${FOVEA_TOOL_SOURCES})
+target_link_libraries(fovea PRIVATE fovea_operators fovea_engine spdlog::spdlog
+  opencv_imgproc opencv_imgcodecs)
+find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+target_include_directories(fovea SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
+fovea_warnings(fovea)
+
+if(FOVEA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+include(cmake/FoveaInstall.cmake)

@@ -1,0 +1,65 @@
+#include "engine/clock.hpp"
+
+#include <chrono>
+
+namespace fovea {
+
+namespace {
+double steady_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+}  // namespace
+
+SteadyClock::SteadyClock() : origin_(steady_seconds()) {}
+double SteadyClock::now() const { return steady_seconds() - origin_; }
+bool SteadyClock::sleep_until(double t) {
+  std::unique_lock lock(mu_);
+  auto deadline = std::chrono::steady_clock::time_point(
+      std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(t + origin_)));
+  cv_.wait_until(lock, deadline, [&] { return interrupted_; });
+  return !interrupted_;
+}
+void SteadyClock::interrupt() {
+  {
+    std::lock_guard lock(mu_);
+    interrupted_ = true;
+  }
+  cv_.notify_all();
+}
+
+double ManualClock::now() const {
+  std::lock_guard lock(mu_);
+  return now_;
+}
+bool ManualClock::sleep_until(double t) {
+  std::unique_lock lock(mu_);
+  ++sleepers_;
+  cv_.notify_all();
+  cv_.wait(lock, [&] { return now_ >= t || interrupted_; });
+  --sleepers_;
+  return !interrupted_;
+}
+void ManualClock::interrupt() {
+  {
+    std::lock_guard lock(mu_);
+    interrupted_ = true;
+  }
+  cv_.notify_all();
+}
+void ManualClock::set(double t) {
+  {
+    std::lock_guard lock(mu_);
+    if (t > now_) now_ = t;
+  }
+  cv_.notify_all();
+}
+void ManualClock::wait_for_sleepers(int n) {
+  std::unique_lock lock(mu_);
+  cv_.wait(lock, [&] { return sleepers_ >= n || interrupted_; });
+}
+int ManualClock::sleepers() const {
+  std::lock_guard lock(mu_);
+  return sleepers_;
+}
+
+}  // namespace fovea

@@ -1,0 +1,118 @@
+#pragma once
+// The node contract's one declaration (DESIGN §3, STYLE §1): ports, parameters and events of a
+// node type. The same NodeSpec drives the runtime, graph validation, `fovea ops`, the JSON Schema
+// of graph files and the test harness.
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "engine/packet.hpp"
+#include "engine/types.hpp"
+
+namespace fovea {
+
+enum class InputMode { trigger, latest };
+enum class SourceKind { none, file, live };  // file sources never drop; live sources drop oldest
+enum class ParamType { boolean, integer, number, string, path, string_list, any_json };
+
+const char* to_string(InputMode m);
+const char* to_string(SourceKind k);
+const char* to_string(ParamType t);
+
+struct PortSpec {
+  std::string name;
+  std::string type;   // a PortType name
+  InputMode mode = InputMode::trigger;
+  std::string doc;
+};
+
+struct ParamSpec {
+  std::string name;
+  ParamType type = ParamType::string;
+  json default_value;                 // null: required
+  std::optional<double> min, max;     // numbers and integers
+  std::vector<std::string> choices;   // strings: enum
+  std::string doc;
+  bool dynamic = false;               // may change while the node is active
+  bool required() const { return default_value.is_null(); }
+};
+
+struct EventSpec {
+  std::string name;
+  std::vector<std::string> fields;
+  std::string doc;
+};
+
+struct NodeSpec {
+  std::string type;
+  std::string doc;
+  SourceKind source = SourceKind::none;
+  std::vector<PortSpec> inputs, outputs;
+  std::vector<ParamSpec> params;
+  std::vector<EventSpec> events;
+
+  const PortSpec* input(std::string_view name) const;
+  const PortSpec* output(std::string_view name) const;
+  const ParamSpec* param(std::string_view name) const;
+  int input_index(std::string_view name) const;   // -1 when absent
+  int output_index(std::string_view name) const;
+  json to_json() const;
+};
+
+// Typed port handles: a node declares them as constants and uses them in process(), so a port is
+// never looked up by string on the hot path. The index is the port's position in the spec.
+template <class T>
+struct In {
+  int index;
+};
+template <class T>
+struct Out {
+  int index;
+};
+
+// Builds a NodeSpec; checks that handles are declared in index order, so the handle a node uses
+// in process() is the port the graph file names.
+class SpecBuilder {
+ public:
+  explicit SpecBuilder(std::string type, std::string doc = {});
+
+  template <class T>
+  SpecBuilder& input(In<T> h, std::string name, InputMode mode, std::string doc) {
+    check_index(h.index, spec_.inputs.size(), name);
+    spec_.inputs.push_back({std::move(name), PortTraits<T>::type().name, mode, std::move(doc)});
+    return *this;
+  }
+  template <class T>
+  SpecBuilder& output(Out<T> h, std::string name, std::string doc) {
+    check_index(h.index, spec_.outputs.size(), name);
+    spec_.outputs.push_back({std::move(name), PortTraits<T>::type().name, InputMode::trigger, std::move(doc)});
+    return *this;
+  }
+  SpecBuilder& source(SourceKind k) {
+    spec_.source = k;
+    return *this;
+  }
+  SpecBuilder& param(ParamSpec p);
+  // Shorthands for the common parameter kinds.
+  SpecBuilder& flag(std::string name, bool def, std::string doc, bool dynamic = false);
+  SpecBuilder& integer(std::string name, json def, std::optional<double> min, std::optional<double> max,
+                       std::string doc, bool dynamic = false);
+  SpecBuilder& number(std::string name, json def, std::optional<double> min, std::optional<double> max,
+                      std::string doc, bool dynamic = false);
+  SpecBuilder& text(std::string name, json def, std::string doc, bool dynamic = false);
+  SpecBuilder& choice(std::string name, std::string def, std::vector<std::string> choices, std::string doc,
+                      bool dynamic = false);
+  SpecBuilder& path(std::string name, json def, std::string doc);
+  SpecBuilder& event(std::string name, std::vector<std::string> fields, std::string doc);
+
+  NodeSpec build() const { return spec_; }
+  operator NodeSpec() const { return spec_; }  // NOLINT(google-explicit-constructor)
+
+ private:
+  void check_index(int index, size_t expected, const std::string& name) const;
+  NodeSpec spec_;
+};
+
+}  // namespace fovea

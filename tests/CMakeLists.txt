@@ -1,0 +1,41 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Harness, fake clock and the test-only node types (tests/support/).
+file(GLOB FOVEA_SUPPORT_SOURCES CONFIGURE_DEPENDS support/*.cpp)
+add_library(fovea_test_support STATIC ${FOVEA_SUPPORT_SOURCES})
+target_link_libraries(fovea_test_support PUBLIC fovea_operators fovea_engine GTest::gtest opencv_imgproc opencv_imgcodecs)
+fovea_warnings(fovea_test_support)
+
+set(FOVEA_TEST_ENV
+  "FOVEA_BIN=$<TARGET_FILE:fovea>"
+  "FOVEA_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  "FOVEA_BUILD_DIR=${PROJECT_BINARY_DIR}")
+
+function(fovea_test_suite name dir)
+  file(GLOB srcs CONFIGURE_DEPENDS ${dir}/*.cpp)
+  if(NOT srcs)
+    return()
+  endif()
+  add_executable(${name} ${srcs})
+  target_link_libraries(${name} PRIVATE fovea_test_support GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    FOVEA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FOVEA_BUILD_DIR="${PROJECT_BINARY_DIR}")
+  fovea_warnings(${name})
+  add_dependencies(${name} fovea)
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT "${FOVEA_TEST_ENV}" TIMEOUT 120)
+endfunction()
+
+fovea_test_suite(fovea_engine_tests engine)
+fovea_test_suite(fovea_operator_tests operators)
+fovea_test_suite(fovea_cli_tests cli)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/checks.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/checks.cmake)
+endif()
+if(FOVEA_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(FOVEA_BUILD_FUZZ)
+  add_subdirectory(fuzz)
+endif()
