@@ -55,8 +55,9 @@ struct NodeEnv {
 class Context {
  public:
   Context(const NodeSpec& spec, std::span<const Packet> inputs, std::span<Packet> outputs, MetaPtr meta,
-          std::vector<Event>* events, double now)
-      : spec_(&spec), inputs_(inputs), outputs_(outputs), meta_(std::move(meta)), events_(events), now_(now) {}
+          std::vector<Event>* events, double now, const Origin* origins = nullptr)
+      : spec_(&spec), inputs_(inputs), outputs_(outputs), meta_(std::move(meta)), events_(events), now_(now),
+        origins_(origins) {}
 
   // The value on an input, or nullptr when the port is absent (a `latest` input before its first
   // packet) or empty this wave.
@@ -70,7 +71,8 @@ class Context {
 
   template <class T>
   void out(Out<T> port, T value) {
-    outputs_[static_cast<size_t>(port.index)] = Packet::make<T>(meta(), std::move(value));
+    auto i = static_cast<size_t>(port.index);
+    outputs_[i] = Packet::make<T>(meta(), std::move(value), origins_ ? &origins_[i] : nullptr);
   }
   // Sends a received packet on unchanged (pass-through nodes, gates, sinks that fan out).
   void forward(int out_index, const Packet& p) { outputs_[static_cast<size_t>(out_index)] = p; }
@@ -96,6 +98,7 @@ class Context {
   MetaPtr meta_;
   std::vector<Event>* events_;
   double now_;
+  const Origin* origins_;  // one per output port
   bool eos_ = false;
 };
 

@@ -34,9 +34,16 @@ using MetaPtr = std::shared_ptr<const WaveMeta>;
 
 struct PortType;  // engine/types.hpp
 
+// The node and output port that produced a packet (io.jsonl_sink names them). Owned by the
+// runtime or harness for as long as packets live; forwarding keeps the original producer.
+struct Origin {
+  std::string node;
+  std::string port;
+};
+
 // Type-erased immutable body; PacketOf<T> holds the value in the same allocation.
 struct PacketBody {
-  PacketBody(MetaPtr m, const PortType* t) : meta(std::move(m)), type(t) {}
+  PacketBody(MetaPtr m, const PortType* t, const Origin* o) : meta(std::move(m)), type(t), origin(o) {}
   virtual ~PacketBody() = default;
   PacketBody(const PacketBody&) = delete;
   PacketBody& operator=(const PacketBody&) = delete;
@@ -44,11 +51,12 @@ struct PacketBody {
   virtual const std::type_info& cpp_type() const = 0;
   MetaPtr meta;
   const PortType* type;
+  const Origin* origin;  // may be null (packets made outside a graph)
 };
 
 template <class T>
 struct PacketOf final : PacketBody {
-  PacketOf(MetaPtr m, const PortType* t, T v) : PacketBody(std::move(m), t), value(std::move(v)) {}
+  PacketOf(MetaPtr m, const PortType* t, const Origin* o, T v) : PacketBody(std::move(m), t, o), value(std::move(v)) {}
   const void* data() const override { return &value; }
   const std::type_info& cpp_type() const override { return typeid(T); }
   T value;
@@ -62,9 +70,9 @@ class Packet {
   Packet() = default;
 
   template <class T>
-  static Packet make(MetaPtr meta, T value) {
+  static Packet make(MetaPtr meta, T value, const Origin* origin = nullptr) {
     Packet p;
-    p.body_ = std::make_shared<PacketOf<T>>(std::move(meta), &PortTraits<T>::type(), std::move(value));
+    p.body_ = std::make_shared<PacketOf<T>>(std::move(meta), &PortTraits<T>::type(), origin, std::move(value));
     return p;
   }
 
@@ -72,6 +80,7 @@ class Packet {
   const WaveMeta& meta() const { return *body_->meta; }
   const MetaPtr& meta_ptr() const { return body_->meta; }
   const PortType& type() const { return *body_->type; }
+  const Origin* origin() const { return body_->origin; }
 
   // The value as T; throws std::bad_cast when the packet holds another C++ type.
   template <class T>

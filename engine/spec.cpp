@@ -54,7 +54,10 @@ json NodeSpec::to_json() const {
     json a = json::array();
     for (const auto& p : v) {
       json e = {{"name", p.name}, {"type", p.type}, {"doc", p.doc}};
-      if (in) e["mode"] = fovea::to_string(p.mode);
+      if (in) {
+        e["mode"] = fovea::to_string(p.mode);
+        e["optional"] = p.optional;
+      }
       a.push_back(e);
     }
     return a;

@@ -26,6 +26,10 @@ struct PortSpec {
   std::string type;   // a PortType name
   InputMode mode = InputMode::trigger;
   std::string doc;
+  // An optional input may stay unconnected; the node still runs in a wave where it is empty (it
+  // reads nullptr). A node runs in a wave when every required trigger input holds a packet and at
+  // least one trigger input does. Sinks declare all their inputs optional.
+  bool optional = false;
 };
 
 struct ParamSpec {
@@ -79,15 +83,15 @@ class SpecBuilder {
   explicit SpecBuilder(std::string type, std::string doc = {});
 
   template <class T>
-  SpecBuilder& input(In<T> h, std::string name, InputMode mode, std::string doc) {
+  SpecBuilder& input(In<T> h, std::string name, InputMode mode, std::string doc, bool optional = false) {
     check_index(h.index, spec_.inputs.size(), name);
-    spec_.inputs.push_back({std::move(name), PortTraits<T>::type().name, mode, std::move(doc)});
+    spec_.inputs.push_back({std::move(name), PortTraits<T>::type().name, mode, std::move(doc), optional});
     return *this;
   }
   template <class T>
   SpecBuilder& output(Out<T> h, std::string name, std::string doc) {
     check_index(h.index, spec_.outputs.size(), name);
-    spec_.outputs.push_back({std::move(name), PortTraits<T>::type().name, InputMode::trigger, std::move(doc)});
+    spec_.outputs.push_back({std::move(name), PortTraits<T>::type().name, InputMode::trigger, std::move(doc), false});
     return *this;
   }
   SpecBuilder& source(SourceKind k) {

@@ -21,6 +21,7 @@ NodeHarness::NodeHarness(const Registry& registry, const std::string& type, json
   node_->attach({"node", &clock_, &bus_, base_dir_});
   inputs_.resize(spec_->inputs.size());
   outputs_.resize(spec_->outputs.size());
+  for (const auto& o : spec_->outputs) origins_.push_back({"node", o.name});
   node_->configure(Params(params_));
   node_->activate();
 }
@@ -57,7 +58,7 @@ bool NodeHarness::step() {
   for (auto& o : outputs_) o = Packet();
   last_events_.clear();
   error_.clear();
-  Context ctx(*spec_, inputs_, outputs_, next_meta(), &last_events_, clock_.now());
+  Context ctx(*spec_, inputs_, outputs_, next_meta(), &last_events_, clock_.now(), origins_.data());
   bool ok = true;
   try {
     node_->process(ctx);

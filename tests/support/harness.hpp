@@ -64,6 +64,7 @@ class NodeHarness {
   ManualClock clock_;
   EventBus bus_;
   std::vector<Packet> inputs_, outputs_;
+  std::vector<Origin> origins_;
   std::vector<Event> last_events_, all_events_;
   int64_t seq_ = 0;
   bool eos_ = false;
