@@ -30,9 +30,9 @@ fovea_test_suite(fovea_engine_tests engine)
 fovea_test_suite(fovea_operator_tests operators)
 fovea_test_suite(fovea_cli_tests cli)
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/checks.cmake)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/checks.cmake)
-endif()
+# Whole-program checks: CLI, golden cases, schema, packaging (each file owns its tests).
+include(${CMAKE_CURRENT_SOURCE_DIR}/checks.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/package/package.cmake OPTIONAL)
 if(FOVEA_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
