@@ -33,10 +33,10 @@ double ManualClock::now() const {
 }
 bool ManualClock::sleep_until(double t) {
   std::unique_lock lock(mu_);
-  ++sleepers_;
+  auto it = deadlines_.insert(t);
   cv_.notify_all();
   cv_.wait(lock, [&] { return now_ >= t || interrupted_; });
-  --sleepers_;
+  deadlines_.erase(it);
   return !interrupted_;
 }
 void ManualClock::interrupt() {
@@ -53,13 +53,16 @@ void ManualClock::set(double t) {
   }
   cv_.notify_all();
 }
+int ManualClock::waiting_locked() const {
+  return static_cast<int>(std::distance(deadlines_.upper_bound(now_), deadlines_.end()));
+}
 void ManualClock::wait_for_sleepers(int n) {
   std::unique_lock lock(mu_);
-  cv_.wait(lock, [&] { return sleepers_ >= n || interrupted_; });
+  cv_.wait(lock, [&] { return waiting_locked() >= n || interrupted_; });
 }
 int ManualClock::sleepers() const {
   std::lock_guard lock(mu_);
-  return sleepers_;
+  return waiting_locked();
 }
 
 }  // namespace fovea

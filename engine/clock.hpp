@@ -4,6 +4,7 @@
 
 #include <condition_variable>
 #include <mutex>
+#include <set>
 
 namespace fovea {
 
@@ -44,15 +45,17 @@ class ManualClock final : public Clock {
 
   void set(double t);        // never moves backwards
   void advance(double dt) { set(now() + dt); }
-  // Blocks until at least n threads sleep on this clock (or it is interrupted).
+  // Blocks until at least n threads sleep on this clock with a deadline still in the future (or it
+  // is interrupted). A thread woken by set() but not yet running no longer counts.
   void wait_for_sleepers(int n);
   int sleepers() const;
 
  private:
+  int waiting_locked() const;
   mutable std::mutex mu_;
   std::condition_variable cv_;
   double now_;
-  int sleepers_ = 0;
+  std::multiset<double> deadlines_;
   bool interrupted_ = false;
 };
 

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -15,13 +16,20 @@ namespace fovea {
 
 inline constexpr int kGraphFormatVersion = 1;
 
+// Where a parameter value was written: messages point there, relative paths resolve there.
+struct ParamOrigin {
+  std::string file, pointer;
+  std::filesystem::path base_dir;
+};
+
 struct NodeDecl {
   std::string id;
   std::string type;
-  json params = json::object();   // as written (after overrides); complete_params fills the rest
-  std::string file;               // file that declared the node (for messages)
-  std::string pointer;            // JSON pointer of the node in that file
-  std::filesystem::path base_dir; // relative paths in its params resolve here
+  json params = json::object();  // as written (after overrides); validation completes them
+  std::string file;              // file that declared the node (for messages)
+  std::string pointer;           // JSON pointer of the node in that file
+  std::map<std::string, ParamOrigin> param_origin;
+  std::filesystem::path base_dir;  // directory of `file`: the node's NodeEnv::graph_dir
 };
 
 struct PortRef {

@@ -1,0 +1,202 @@
+// Graph validation (DESIGN §4–5): every problem at once, each with its file, JSON pointer and a
+// sentence, before anything runs.
+#include <algorithm>
+#include <functional>
+
+#include "engine/graph.hpp"
+#include "engine/params.hpp"
+
+namespace fovea {
+
+namespace {
+
+// Levenshtein distance, for "did you mean" hints on misspelt types and ports.
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string suggest(const std::string& word, const std::vector<std::string>& known) {
+  std::string best;
+  size_t best_d = std::max<size_t>(3, word.size() / 3) + 1;
+  for (const auto& k : known)
+    if (size_t d = edit_distance(word, k); d < best_d) best_d = d, best = k;
+  return best.empty() ? "" : " (did you mean \"" + best + "\"?)";
+}
+
+template <class V>
+std::vector<std::string> names(const V& v) {
+  std::vector<std::string> out;
+  for (const auto& x : v) out.push_back(x.name);
+  return out;
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
+  return s.empty() ? "none" : s;
+}
+
+void check_params(NodeDecl& n, const NodeSpec& spec, Diagnostics& errors) {
+  json out = json::object();
+  for (const auto& [key, value] : n.params.items()) {
+    auto o = n.param_origin.find(key);
+    ParamOrigin origin = o != n.param_origin.end() ? o->second : ParamOrigin{n.file, n.pointer + "/params/" + pointer_escape(key), n.base_dir};
+    const ParamSpec* p = spec.param(key);
+    if (!p) {
+      errors.push_back({origin.file, origin.pointer,
+                        "unknown parameter \"" + key + "\" of " + spec.type + suggest(key, names(spec.params)) +
+                            " (known: " + join(names(spec.params)) + ")"});
+      continue;
+    }
+    if (auto why = check_param_value(*p, value); !why.empty()) {
+      errors.push_back({origin.file, origin.pointer, why});
+      continue;
+    }
+    out[key] = p->type == ParamType::path ? json(resolve_path(value.get<std::string>(), origin.base_dir)) : value;
+  }
+  for (const auto& p : spec.params) {
+    if (n.params.contains(p.name)) continue;
+    if (p.required()) errors.push_back({n.file, n.pointer, "missing required parameter \"" + p.name + "\" of " + spec.type + ": " + p.doc});
+    else out[p.name] = p.default_value;
+  }
+  n.params = std::move(out);
+}
+
+}  // namespace
+
+Diagnostics validate_graph(GraphSpec& g, const Registry& registry) {
+  Diagnostics errors;
+  std::map<std::string, const NodeSpec*> specs;
+  for (auto& [id, n] : g.nodes) {
+    const NodeSpec* spec = registry.find(n.type);
+    if (!spec) {
+      errors.push_back({n.file, n.pointer + "/type",
+                        "unknown node type \"" + n.type + "\"" + suggest(n.type, registry.type_names()) +
+                            "; `fovea ops` lists the types"});
+      continue;
+    }
+    specs[id] = spec;
+    check_params(n, *spec, errors);
+  }
+
+  // Edges: endpoints exist, types match, one edge per input.
+  std::map<std::string, const EdgeDecl*> into;  // "node.port" of an input → its edge
+  std::vector<const EdgeDecl*> trigger_edges;
+  for (const auto& e : g.edges) {
+    auto fs = specs.find(e.from.node), ts = specs.find(e.to.node);
+    bool ok = true;
+    if (!g.nodes.contains(e.from.node)) {
+      errors.push_back({e.file, e.pointer + "/0", "no node \"" + e.from.node + "\"" + suggest(e.from.node, [&] { std::vector<std::string> v; for (auto& [k, _] : g.nodes) v.push_back(k); return v; }())});
+      ok = false;
+    }
+    if (!g.nodes.contains(e.to.node)) {
+      errors.push_back({e.file, e.pointer + "/1", "no node \"" + e.to.node + "\"" + suggest(e.to.node, [&] { std::vector<std::string> v; for (auto& [k, _] : g.nodes) v.push_back(k); return v; }())});
+      ok = false;
+    }
+    if (!ok || fs == specs.end() || ts == specs.end()) continue;
+    const PortSpec* out = fs->second->output(e.from.port);
+    const PortSpec* in = ts->second->input(e.to.port);
+    if (!out) {
+      errors.push_back({e.file, e.pointer + "/0", fs->second->type + " has no output \"" + e.from.port + "\"" +
+                                                      suggest(e.from.port, names(fs->second->outputs)) +
+                                                      " (outputs: " + join(names(fs->second->outputs)) + ")"});
+    }
+    if (!in) {
+      errors.push_back({e.file, e.pointer + "/1", ts->second->type + " has no input \"" + e.to.port + "\"" +
+                                                      suggest(e.to.port, names(ts->second->inputs)) +
+                                                      " (inputs: " + join(names(ts->second->inputs)) + ")"});
+    }
+    if (!out || !in) continue;
+    if (!port_types_compatible(out->type, in->type)) {
+      errors.push_back({e.file, e.pointer, "type mismatch: " + e.from.str() + " is " + out->type + " but " +
+                                               e.to.str() + " takes " + in->type});
+      continue;
+    }
+    auto [it, fresh] = into.emplace(e.to.str(), &e);
+    if (!fresh) {
+      errors.push_back({e.file, e.pointer, "input " + e.to.str() + " already has an edge from " +
+                                               it->second->from.str() + " (" + it->second->pointer +
+                                               "); an input takes one edge"});
+      continue;
+    }
+    if (in->mode == InputMode::trigger) {
+      if (ts->second->source != SourceKind::none) {
+        errors.push_back({e.file, e.pointer, e.to.str() + " is an input of a source; sources take latest inputs only"});
+        continue;
+      }
+      trigger_edges.push_back(&e);
+    }
+  }
+
+  // Every non-source node needs its required trigger inputs, and at least one trigger input.
+  for (const auto& [id, spec] : specs) {
+    if (spec->source != SourceKind::none) continue;
+    const NodeDecl& n = g.nodes.at(id);
+    bool any = false;
+    for (const auto& p : spec->inputs) {
+      bool connected = into.contains(id + "." + p.name);
+      if (p.mode == InputMode::trigger) any = any || connected;
+      if (!connected && !p.optional && p.mode == InputMode::trigger)
+        errors.push_back({n.file, n.pointer, "input \"" + p.name + "\" of " + spec->type + " (" + id + ") is not connected"});
+    }
+    if (!any && !spec->inputs.empty() &&
+        std::none_of(spec->inputs.begin(), spec->inputs.end(), [](const PortSpec& p) { return p.mode == InputMode::trigger && !p.optional; }))
+      errors.push_back({n.file, n.pointer, "node " + id + " has no connected trigger input, so it would never run"});
+    if (spec->inputs.empty())
+      errors.push_back({n.file, n.pointer, "node " + id + " (" + spec->type + ") is neither a source nor has inputs"});
+  }
+
+  // Trigger cycles, then one source per node (DESIGN §5).
+  std::map<std::string, std::vector<const EdgeDecl*>> preds;
+  for (const auto* e : trigger_edges) preds[e->to.node].push_back(e);
+  std::map<std::string, int> mark;  // 0 new, 1 on stack, 2 done
+  std::map<std::string, std::set<std::string>> sources;
+  std::vector<std::string> path;
+  bool cyclic = false;
+  std::function<void(const std::string&)> visit = [&](const std::string& id) {
+    mark[id] = 1;
+    path.push_back(id);
+    auto sp = specs.find(id);
+    if (sp != specs.end() && sp->second->source != SourceKind::none) sources[id].insert(id);
+    for (const auto* e : preds[id]) {
+      const std::string& p = e->from.node;
+      if (mark[p] == 1) {
+        if (!cyclic) {
+          // path runs against the edges (a node, then its predecessor, ...): print it forwards.
+          auto start = std::find(path.begin(), path.end(), p);
+          std::string chain = p;
+          for (auto it = path.rbegin(); it != path.rend() && &*it != &*start; ++it) chain += " → " + *it;
+          chain += " → " + p;
+          errors.push_back({e->file, e->pointer, "cycle of trigger edges: " + chain + "; make one edge of the loop a latest input"});
+        }
+        cyclic = true;
+        continue;
+      }
+      if (mark[p] == 0) visit(p);
+      sources[id].insert(sources[p].begin(), sources[p].end());
+    }
+    path.pop_back();
+    mark[id] = 2;
+  };
+  for (const auto& [id, _] : specs)
+    if (mark[id] == 0) visit(id);
+  if (!cyclic)
+    for (const auto& [id, srcs] : sources)
+      if (srcs.size() > 1) {
+        const NodeDecl& n = g.nodes.at(id);
+        std::vector<std::string> v(srcs.begin(), srcs.end());
+        errors.push_back({n.file, n.pointer, "trigger inputs of " + id + " come from different sources (" + join(v) +
+                                                 "); inputs fed by another source must be latest"});
+      }
+  return errors;
+}
+
+}  // namespace fovea

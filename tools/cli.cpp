@@ -1,0 +1,57 @@
+#include "tools/cli.hpp"
+
+#include <iostream>
+
+#include "engine/params.hpp"
+#include "operators/register.hpp"
+
+namespace fovea::cli {
+
+Registry make_registry(const GlobalOptions& g) {
+  Registry r;
+  register_builtin_operators(r);
+  for (const auto& p : g.plugins) {
+    try {
+      load_plugin(r, p);
+    } catch (const std::exception& e) {
+      std::cerr << "fovea: " << e.what() << "\n";
+      throw ExitWith{kUsage};
+    }
+  }
+  return r;
+}
+
+std::pair<std::string, json> parse_assignment(const std::string& text, const char* flag) {
+  auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    std::cerr << "fovea: " << flag << " \"" << text << "\" is not of the form name=value\n";
+    throw ExitWith{kUsage};
+  }
+  std::string value = text.substr(eq + 1);
+  json v = json::parse(value, nullptr, false);
+  if (v.is_discarded()) v = value;  // a bare word is a string: --set seg.space=ncc
+  return {text.substr(0, eq), v};
+}
+
+void GraphOptions::add_to(CLI::App* app) {
+  app->add_option("--arg", args, "value of a ${name} placeholder in the graph (repeatable)")->type_name("NAME=VALUE");
+  app->add_option("--set", sets, "override a node parameter (repeatable); VALUE is JSON or a bare string")
+      ->type_name("NODE.PARAM=VALUE");
+}
+
+LoadOptions GraphOptions::load_options() const {
+  LoadOptions o;
+  for (const auto& a : args) {
+    auto [k, v] = parse_assignment(a, "--arg");
+    o.args[k] = v;
+  }
+  for (const auto& s : sets) o.sets.push_back(parse_assignment(s, "--set"));
+  return o;
+}
+
+void print_diagnostics(const Diagnostics& d) {
+  for (const auto& e : d) std::cerr << format(e) << "\n";
+  if (d.size() > 1) std::cerr << d.size() << " problems\n";
+}
+
+}  // namespace fovea::cli
