@@ -35,7 +35,8 @@ void ColorConvert::process(Context& ctx) {
       cv::split(f, bgr);
       cv::Mat sum = bgr[0] + bgr[1] + bgr[2];
       cv::Mat inv;
-      cv::divide(1.0, sum, inv);                // 1/0 → 0 in OpenCV's divide
+      cv::divide(1.0, sum, inv);
+      inv.setTo(0, sum == 0);  // float divide gives inf there (IEEE), and 0 * inf = NaN
       std::vector<cv::Mat> rg{bgr[2].mul(inv), bgr[1].mul(inv)};
       cv::merge(rg, out);
       break;
