@@ -1,7 +1,10 @@
+#include "operators/io/image_folder.hpp"
 #include "operators/register.hpp"
 
 namespace fovea {
 
-void register_io_operators(Registry& r) { (void)r; }
+void register_io_operators(Registry& r) {
+  r.add<ops::ImageFolder>();
+}
 
 }  // namespace fovea
