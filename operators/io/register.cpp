@@ -1,10 +1,12 @@
 #include "operators/io/image_folder.hpp"
+#include "operators/io/video.hpp"
 #include "operators/register.hpp"
 
 namespace fovea {
 
 void register_io_operators(Registry& r) {
   r.add<ops::ImageFolder>();
+  r.add<ops::VideoSource>();
 }
 
 }  // namespace fovea
