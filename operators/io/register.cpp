@@ -1,4 +1,5 @@
 #include "operators/io/image_folder.hpp"
+#include "operators/io/image_writer.hpp"
 #include "operators/io/video.hpp"
 #include "operators/register.hpp"
 
@@ -7,6 +8,7 @@ namespace fovea {
 void register_io_operators(Registry& r) {
   r.add<ops::ImageFolder>();
   r.add<ops::VideoSource>();
+  r.add<ops::ImageWriter>();
 }
 
 }  // namespace fovea
