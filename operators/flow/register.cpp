@@ -1,7 +1,8 @@
+#include "operators/flow/gate.hpp"
 #include "operators/register.hpp"
 
 namespace fovea {
 
-void register_flow_operators(Registry& r) { (void)r; }
+void register_flow_operators(Registry& r) { r.add<ops::Gate>(); }
 
 }  // namespace fovea
