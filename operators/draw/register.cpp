@@ -1,7 +1,8 @@
+#include "operators/draw/overlay.hpp"
 #include "operators/register.hpp"
 
 namespace fovea {
 
-void register_draw_operators(Registry& r) { (void)r; }
+void register_draw_operators(Registry& r) { r.add<ops::Overlay>(); }
 
 }  // namespace fovea
