@@ -90,6 +90,13 @@ Diagnostics validate_graph(GraphSpec& g, const Registry& registry) {
   // Edges: endpoints exist, types match, one edge per input.
   std::map<std::string, const EdgeDecl*> into;  // "node.port" of an input → its edge
   std::vector<const EdgeDecl*> trigger_edges;
+  // Inputs (and nodes, when the port itself is unknown) whose edge was rejected: they look
+  // unconnected below, but saying so again would bury the first cause (STYLE: no cascades).
+  std::set<std::string> rejected_inputs, rejected_nodes;
+  auto reject = [&](const EdgeDecl& e, const PortSpec* in) {
+    if (in) rejected_inputs.insert(e.to.str());
+    else rejected_nodes.insert(e.to.node);
+  };
   for (const auto& e : g.edges) {
     auto fs = specs.find(e.from.node), ts = specs.find(e.to.node);
     bool ok = true;
@@ -101,7 +108,10 @@ Diagnostics validate_graph(GraphSpec& g, const Registry& registry) {
       errors.push_back({e.file, e.pointer + "/1", "no node \"" + e.to.node + "\"" + suggest(e.to.node, [&] { std::vector<std::string> v; for (auto& [k, _] : g.nodes) v.push_back(k); return v; }())});
       ok = false;
     }
-    if (!ok || fs == specs.end() || ts == specs.end()) continue;
+    if (!ok || fs == specs.end() || ts == specs.end()) {
+      reject(e, ts == specs.end() ? nullptr : ts->second->input(e.to.port));
+      continue;
+    }
     const PortSpec* out = fs->second->output(e.from.port);
     const PortSpec* in = ts->second->input(e.to.port);
     if (!out) {
@@ -114,10 +124,14 @@ Diagnostics validate_graph(GraphSpec& g, const Registry& registry) {
                                                       suggest(e.to.port, names(ts->second->inputs)) +
                                                       " (inputs: " + join(names(ts->second->inputs)) + ")"});
     }
-    if (!out || !in) continue;
+    if (!out || !in) {
+      reject(e, in);
+      continue;
+    }
     if (!port_types_compatible(out->type, in->type)) {
       errors.push_back({e.file, e.pointer, "type mismatch: " + e.from.str() + " is " + out->type + " but " +
                                                e.to.str() + " takes " + in->type});
+      reject(e, in);
       continue;
     }
     auto [it, fresh] = into.emplace(e.to.str(), &e);
@@ -140,11 +154,12 @@ Diagnostics validate_graph(GraphSpec& g, const Registry& registry) {
   for (const auto& [id, spec] : specs) {
     if (spec->source != SourceKind::none) continue;
     const NodeDecl& n = g.nodes.at(id);
-    bool any = false;
+    bool any = false, rejected = rejected_nodes.contains(id);
     for (const auto& p : spec->inputs) {
       bool connected = into.contains(id + "." + p.name);
-      if (p.mode == InputMode::trigger) any = any || connected;
-      if (!connected && !p.optional && p.mode == InputMode::trigger)
+      bool was_rejected = rejected || rejected_inputs.contains(id + "." + p.name);
+      if (p.mode == InputMode::trigger) any = any || connected || was_rejected;
+      if (!connected && !was_rejected && !p.optional && p.mode == InputMode::trigger)
         errors.push_back({n.file, n.pointer, "input \"" + p.name + "\" of " + spec->type + " (" + id + ") is not connected"});
     }
     if (!any && !spec->inputs.empty() &&
