@@ -206,6 +206,9 @@ Diagnostics validate_graph(GraphSpec& g, const Registry& registry) {
   if (!cyclic)
     for (const auto& [id, srcs] : sources)
       if (srcs.size() > 1) {
+        // Report the node where the sources meet, not every node downstream of it.
+        auto merged_upstream = [&](const EdgeDecl* e) { return sources[e->from.node].size() > 1; };
+        if (std::any_of(preds[id].begin(), preds[id].end(), merged_upstream)) continue;
         const NodeDecl& n = g.nodes.at(id);
         std::vector<std::string> v(srcs.begin(), srcs.end());
         errors.push_back({n.file, n.pointer, "trigger inputs of " + id + " come from different sources (" + join(v) +
