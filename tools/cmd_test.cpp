@@ -34,7 +34,23 @@ fs::path fresh_dir(const std::string& name) {
   return p;
 }
 
-// Runs one case; returns "" on success, else the report.
+// case.json: every key known and of its type, so a misspelt tolerance is an error, not a default.
+std::string check_case_config(const json& cfg) {
+  for (const auto& [k, v] : cfg.items()) {
+    if (k == "args") {
+      if (!v.is_object()) return "\"args\" must be an object of placeholder values";
+    } else if (k == "number_tolerance") {
+      if (!v.is_number() || v.get<double>() < 0) return "\"number_tolerance\" must be a number >= 0";
+    } else if (k == "pixel_tolerance" || k == "max_frames" || k == "threads") {
+      if (!v.is_number_unsigned()) return "\"" + k + "\" must be an integer >= 0";
+    } else {
+      return "unknown key \"" + k + "\" (known: args, number_tolerance, pixel_tolerance, max_frames, threads)";
+    }
+  }
+  return {};
+}
+
+// Runs one case; returns true when it passed (or was updated), else prints why.
 bool run_case(const fs::path& dir, const TestArgs& a, const Registry& registry) {
   std::string name = dir.filename().string();
   if (name.empty()) name = dir.parent_path().filename().string();
@@ -49,6 +65,10 @@ bool run_case(const fs::path& dir, const TestArgs& a, const Registry& registry) 
     cfg = json::parse(in, nullptr, false);
     if (!cfg.is_object()) {
       std::cout << "FAIL " << name << ": case.json is not a JSON object\n";
+      return false;
+    }
+    if (auto why = check_case_config(cfg); !why.empty()) {
+      std::cout << "FAIL " << name << ": case.json: " << why << "\n";
       return false;
     }
   }
@@ -90,6 +110,12 @@ bool run_case(const fs::path& dir, const TestArgs& a, const Registry& registry) 
     std::cout << "UPDATED " << name << " (" << expected.string() << ")\n";
     if (a.keep.empty()) fs::remove_all(out);
     return true;
+  }
+  if (!fs::is_directory(expected)) {
+    std::cout << "FAIL " << name << ": no expected/ folder; run `fovea test --update " << dir.string()
+              << "` and review what it writes\n";
+    if (a.keep.empty()) fs::remove_all(out);
+    return false;
   }
   Tolerances tol;
   tol.number = cfg.value("number_tolerance", 1e-9);
