@@ -8,6 +8,8 @@
 #include <set>
 #include <sstream>
 
+#include "engine/diagnostic.hpp"
+
 namespace fovea::cli {
 
 namespace fs = std::filesystem;
@@ -48,11 +50,11 @@ void diff_json(const json& e, const json& a, const std::string& ptr, double tol,
   }
   if (e.is_object()) {
     for (const auto& [k, v] : e.items()) {
-      if (!a.contains(k)) out.push_back(ptr + "/" + k + ": missing (expected " + short_dump(v) + ")");
-      else diff_json(v, a[k], ptr + "/" + k, tol, out);
+      if (!a.contains(k)) out.push_back(ptr + "/" + pointer_escape(k) + ": missing (expected " + short_dump(v) + ")");
+      else diff_json(v, a[k], ptr + "/" + pointer_escape(k), tol, out);
     }
     for (const auto& [k, v] : a.items())
-      if (!e.contains(k)) out.push_back(ptr + "/" + k + ": unexpected " + short_dump(v));
+      if (!e.contains(k)) out.push_back(ptr + "/" + pointer_escape(k) + ": unexpected " + short_dump(v));
   } else if (e.is_array()) {
     if (e.size() != a.size())
       out.push_back((ptr.empty() ? "/" : ptr) + ": expected " + std::to_string(e.size()) + " elements, got " +
