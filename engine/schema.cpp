@@ -66,7 +66,10 @@ json Registry::schema() const {
             {"args", {{"type", "object"}, {"description", "defaults of ${name} placeholders"}}},
             {"include", {{"type", "array"}, {"items", {{"type", "string"}}}}},
             {"remove", {{"type", "array"}, {"items", {{"type", "string"}}}}},
-            {"nodes", {{"type", "object"}, {"additionalProperties", {{"$ref", "#/$defs/node"}}}}},
+            {"nodes",
+             {{"type", "object"},
+              {"propertyNames", {{"pattern", "^[^.]+$"}, {"description", "node ids: non-empty, no '.'"}}},
+              {"additionalProperties", {{"$ref", "#/$defs/node"}}}}},
             {"edges", {{"type", "array"}, {"items", {{"$ref", "#/$defs/edge"}}}}}}},
           {"additionalProperties", false},
           {"$defs", {{"node", node}, {"edge", edge}}}};
