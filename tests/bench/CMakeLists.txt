@@ -1,0 +1,12 @@
+# Benchmarks (DESIGN §12): Google Benchmark executables named bench_*, run by `tools/dev bench`
+# from the release build, never by ctest. docs/benchmarks.md says what each measures.
+find_package(benchmark REQUIRED)
+
+function(fovea_benchmark name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE fovea_operators fovea_engine benchmark::benchmark TBB::tbb
+    opencv_core opencv_imgproc)
+  fovea_warnings(${name})
+endfunction()
+
+fovea_benchmark(bench_framework)
