@@ -10,3 +10,4 @@ function(fovea_benchmark name)
 endfunction()
 
 fovea_benchmark(bench_framework)
+fovea_benchmark(bench_threshold_morph)
