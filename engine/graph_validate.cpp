@@ -203,17 +203,30 @@ Diagnostics validate_graph(GraphSpec& g, const Registry& registry) {
   };
   for (const auto& [id, _] : specs)
     if (mark[id] == 0) visit(id);
+  // A node with a required trigger input runs in the waves of that input's source, so all its
+  // trigger inputs must come from the same sources. A node whose trigger inputs are all optional
+  // (a sink) may take them from several sources: it runs in each one's waves (DESIGN §5).
   if (!cyclic)
-    for (const auto& [id, srcs] : sources)
-      if (srcs.size() > 1) {
-        // Report the node where the sources meet, not every node downstream of it.
-        auto merged_upstream = [&](const EdgeDecl* e) { return sources[e->from.node].size() > 1; };
-        if (std::any_of(preds[id].begin(), preds[id].end(), merged_upstream)) continue;
-        const NodeDecl& n = g.nodes.at(id);
-        std::vector<std::string> v(srcs.begin(), srcs.end());
-        errors.push_back({n.file, n.pointer, "trigger inputs of " + id + " come from different sources (" + join(v) +
-                                                 "); inputs fed by another source must be latest"});
+    for (const auto& [id, in_edges] : preds) {
+      auto sp = specs.find(id);
+      if (sp == specs.end()) continue;
+      const EdgeDecl* required = nullptr;
+      for (const auto* e : in_edges) {
+        const PortSpec* p = sp->second->input(e->to.port);
+        if (p && !p->optional) required = required ? required : e;
       }
+      if (!required) continue;
+      const auto& want = sources[required->from.node];
+      for (const auto* e : in_edges) {
+        if (sources[e->from.node] == want) continue;
+        const NodeDecl& n = g.nodes.at(id);
+        std::vector<std::string> a(want.begin(), want.end()), b(sources[e->from.node].begin(), sources[e->from.node].end());
+        errors.push_back({n.file, n.pointer, "trigger inputs of " + id + " come from different sources: " +
+                                                 required->to.port + " from " + join(a) + ", " + e->to.port + " from " +
+                                                 join(b) + "; inputs fed by another source must be latest"});
+        break;
+      }
+    }
   return errors;
 }
 

@@ -84,9 +84,6 @@ GraphPlan make_plan(const GraphSpec& graph, const Registry& registry) {
       }
       if (l > 0) g.nodes[static_cast<size_t>(node)].source = static_cast<int>(s);
     }
-    for (int node : sp.nodes)
-      for (auto& b : g.nodes[static_cast<size_t>(node)].inputs)
-        if (b.mode == InputMode::trigger && b.from_node >= 0) b.from_local = sp.local_of[static_cast<size_t>(b.from_node)];
     g.nodes[s].source = static_cast<int>(s);
     g.nodes[s].source_index = static_cast<int>(g.sources.size());
     g.sources.push_back(std::move(sp));

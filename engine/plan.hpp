@@ -14,7 +14,6 @@ struct InputBinding {
   bool optional = false;
   int from_node = -1;    // -1: unconnected
   int from_port = -1;
-  int from_local = -1;   // trigger inputs: the producer's local index in this node's source plan
   int latest_slot = -1;  // latest inputs: the slot the producer writes
 };
 
@@ -25,7 +24,7 @@ struct PlanNode {
   std::vector<std::vector<int>> latest_out;  // per output port: latest slots it feeds
   std::vector<Origin> origins;               // per output port
   int source_index = -1;                     // sources: index into GraphPlan::sources
-  int source = -1;                           // the source node whose waves trigger this node
+  int source = -1;                           // a source whose waves trigger this node (sinks may have several)
 };
 
 struct SourcePlan {

@@ -150,9 +150,9 @@ struct Runtime::Impl {
       if (b.latest_slot >= 0) {
         std::lock_guard lock(latest[static_cast<size_t>(b.latest_slot)]->mu);
         in[k] = latest[static_cast<size_t>(b.latest_slot)]->packet;
-      } else if (b.from_local >= 0) {
-        in[k] = w.outputs[w.plan->out_offset[static_cast<size_t>(b.from_local)] + static_cast<size_t>(b.from_port)];
-      } else {
+      } else if (int from = b.from_node >= 0 ? w.plan->local_of[static_cast<size_t>(b.from_node)] : -1; from >= 0) {
+        in[k] = w.outputs[w.plan->out_offset[static_cast<size_t>(from)] + static_cast<size_t>(b.from_port)];
+      } else {  // unconnected, or fed by another source's waves
         in[k] = Packet();
       }
     }
@@ -194,7 +194,7 @@ struct Runtime::Impl {
     gather_inputs(pn, *w, in);
     bool any = false, missing = false;
     for (size_t k = 0; k < pn.inputs.size(); ++k) {
-      if (pn.inputs[k].mode != InputMode::trigger || pn.inputs[k].from_local < 0) continue;
+      if (pn.inputs[k].mode != InputMode::trigger || pn.inputs[k].from_node < 0) continue;
       any = any || static_cast<bool>(in[k]);
       missing = missing || (!in[k] && !pn.inputs[k].optional);
     }

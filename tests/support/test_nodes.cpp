@@ -1,0 +1,267 @@
+#include "tests/support/test_nodes.hpp"
+
+#include <chrono>
+
+namespace fovea::testing {
+
+namespace {
+
+class Counter final : public Node {
+ public:
+  static constexpr Out<JsonValue> kOut{0};
+  static NodeSpec spec() {
+    return SpecBuilder("test.counter", "File source of numbered json packets.")
+        .source(SourceKind::file)
+        .output(kOut, "out", "{\"n\": seq, \"src\": id}")
+        .integer("count", 10, 0, {}, "packets before end of stream")
+        .number("rate", 0, 0, {}, "Hz; 0 = as fast as taken");
+  }
+  void configure(const Params& p) override {
+    count_ = p.get<int64_t>("count");
+    rate_ = p.get<double>("rate");
+  }
+  double period() const override { return rate_ > 0 ? 1 / rate_ : 0; }
+  void process(Context& ctx) override {
+    if (n_ >= count_) return ctx.end_of_stream();
+    ctx.out(kOut, JsonValue{{{"n", n_++}, {"src", id()}}});
+  }
+
+ private:
+  int64_t count_ = 0, n_ = 0;
+  double rate_ = 0;
+};
+
+class Live final : public Node {
+ public:
+  static constexpr Out<JsonValue> kOut{0};
+  static NodeSpec spec() {
+    return SpecBuilder("test.live", "Live source of numbered json packets.")
+        .source(SourceKind::live)
+        .output(kOut, "out", "{\"n\": seq, \"src\": id}")
+        .number("period", 0.1, 0, {}, "seconds between frames");
+  }
+  void configure(const Params& p) override { period_ = p.get<double>("period"); }
+  double period() const override { return period_; }
+  void process(Context& ctx) override { ctx.out(kOut, JsonValue{{{"n", n_++}, {"src", id()}}}); }
+
+ private:
+  int64_t n_ = 0;
+  double period_ = 0.1;
+};
+
+class Pass final : public Node {
+ public:
+  static constexpr In<AnyPacket> kIn{0};
+  static constexpr Out<AnyPacket> kOut{0};
+  static NodeSpec spec() {
+    return SpecBuilder("test.pass", "Forwards its input.")
+        .input(kIn, "in", InputMode::trigger, "anything")
+        .output(kOut, "out", "the same packet");
+  }
+  void process(Context& ctx) override { ctx.forward(kOut.index, ctx.packet(kIn.index)); }
+};
+
+json n_of(const JsonValue* v) { return v ? v->value.value("n", json()) : json(); }
+
+class Add final : public Node {
+ public:
+  static constexpr In<JsonValue> kA{0};
+  static constexpr In<JsonValue> kB{1};
+  static constexpr In<JsonValue> kBias{2};
+  static constexpr Out<JsonValue> kOut{0};
+  static NodeSpec spec() {
+    return SpecBuilder("test.add", "Combines two trigger inputs and a latest input.")
+        .input(kA, "a", InputMode::trigger, "json with n")
+        .input(kB, "b", InputMode::trigger, "json with n", true)
+        .input(kBias, "bias", InputMode::latest, "json with n, sample-and-hold")
+        .output(kOut, "out", "{\"a\", \"b\", \"bias\"}");
+  }
+  void process(Context& ctx) override {
+    ctx.out(kOut, JsonValue{{{"a", n_of(ctx.in(kA))}, {"b", n_of(ctx.in(kB))}, {"bias", n_of(ctx.in(kBias))}}});
+  }
+};
+
+class Block final : public Node {
+ public:
+  static constexpr In<AnyPacket> kIn{0};
+  static constexpr Out<AnyPacket> kOut{0};
+  static NodeSpec spec() {
+    return SpecBuilder("test.block", "Waits for a TestGate pass, then forwards.")
+        .input(kIn, "in", InputMode::trigger, "anything")
+        .output(kOut, "out", "the same packet")
+        .text("gate", "gate", "TestGate name")
+        .number("timeout", 60, 0, {}, "seconds before the node fails");
+  }
+  void configure(const Params& p) override {
+    gate_ = p.get<std::string>("gate");
+    timeout_ = p.get<double>("timeout");
+  }
+  void process(Context& ctx) override {
+    if (!TestGate::get(gate_).pass(timeout_)) throw std::runtime_error("test.block: gate " + gate_ + " timed out");
+    ctx.forward(kOut.index, ctx.packet(kIn.index));
+  }
+
+ private:
+  std::string gate_;
+  double timeout_ = 60;
+};
+
+class Meet final : public Node {
+ public:
+  static constexpr In<AnyPacket> kIn{0};
+  static constexpr Out<AnyPacket> kOut{0};
+  static NodeSpec spec() {
+    return SpecBuilder("test.meet", "Waits inside process() until its partner is inside process() too.")
+        .input(kIn, "in", InputMode::trigger, "anything")
+        .output(kOut, "out", "the same packet")
+        .text("partner", "", "node id of the partner")
+        .number("timeout", 30, 0, {}, "seconds before the node fails");
+  }
+  void configure(const Params& p) override {
+    partner_ = p.get<std::string>("partner");
+    timeout_ = p.get<double>("timeout");
+  }
+  void process(Context& ctx) override {
+    if (!Rendezvous::get().meet(id(), partner_, timeout_))
+      throw std::runtime_error("test.meet: " + partner_ + " never ran at the same time as " + id());
+    ctx.forward(kOut.index, ctx.packet(kIn.index));
+  }
+
+ private:
+  std::string partner_;
+  double timeout_ = 30;
+};
+
+class Fail final : public Node {
+ public:
+  static constexpr In<AnyPacket> kIn{0};
+  static constexpr Out<AnyPacket> kOut{0};
+  static NodeSpec spec() {
+    return SpecBuilder("test.fail", "Forwards, but throws on every `every`-th call.")
+        .input(kIn, "in", InputMode::trigger, "anything")
+        .output(kOut, "out", "the same packet")
+        .integer("every", 10, 1, {}, "throw on calls every, 2·every, ...");
+  }
+  void configure(const Params& p) override { every_ = p.get<int64_t>("every"); }
+  void process(Context& ctx) override {
+    if (++calls_ % every_ == 0) throw std::runtime_error("planned failure " + std::to_string(calls_ / every_));
+    ctx.forward(kOut.index, ctx.packet(kIn.index));
+  }
+
+ private:
+  int64_t every_ = 10, calls_ = 0;
+};
+
+class Collect final : public Node {
+ public:
+  static constexpr In<AnyPacket> kIn{0};
+  static NodeSpec spec() {
+    return SpecBuilder("test.collect", "Keeps every packet it receives for the test to read.")
+        .input(kIn, "in", InputMode::trigger, "anything", true)
+        .text("name", "", "collector key; default: the node id");
+  }
+  void configure(const Params& p) override { name_ = p.get<std::string>("name"); }
+  void process(Context& ctx) override {
+    Collector::get().add(name_.empty() ? id() : name_, ctx.packet(kIn.index));
+  }
+
+ private:
+  std::string name_;
+};
+
+}  // namespace
+
+void register_test_nodes(Registry& r) {
+  r.add<Counter>();
+  r.add<Live>();
+  r.add<Pass>();
+  r.add<Add>();
+  r.add<Block>();
+  r.add<Meet>();
+  r.add<Fail>();
+  r.add<Collect>();
+}
+
+TestGate& TestGate::get(const std::string& name) {
+  static std::mutex mu;
+  static std::map<std::string, std::unique_ptr<TestGate>> gates;
+  std::lock_guard lock(mu);
+  auto& g = gates[name];
+  if (!g) g = std::make_unique<TestGate>();
+  return *g;
+}
+void TestGate::allow(int n) {
+  {
+    std::lock_guard lock(mu_);
+    credits_ += n;
+  }
+  cv_.notify_all();
+}
+void TestGate::open() {
+  {
+    std::lock_guard lock(mu_);
+    open_ = true;
+  }
+  cv_.notify_all();
+}
+void TestGate::reset() {
+  std::lock_guard lock(mu_);
+  credits_ = 0;
+  open_ = false;
+}
+bool TestGate::pass(double timeout_s) {
+  std::unique_lock lock(mu_);
+  ++waiting_;
+  cv_.notify_all();
+  bool ok = cv_.wait_for(lock, std::chrono::duration<double>(timeout_s), [&] { return open_ || credits_ > 0; });
+  --waiting_;
+  if (ok && !open_) --credits_;
+  return ok;
+}
+int TestGate::waiting() const {
+  std::lock_guard lock(mu_);
+  return waiting_;
+}
+void TestGate::wait_for_waiting(int n) {
+  std::unique_lock lock(mu_);
+  cv_.wait(lock, [&] { return waiting_ >= n; });
+}
+
+Rendezvous& Rendezvous::get() {
+  static Rendezvous r;
+  return r;
+}
+bool Rendezvous::meet(const std::string& me, const std::string& partner, double timeout_s) {
+  std::unique_lock lock(mu_);
+  int round = ++arrived_[me];
+  cv_.notify_all();
+  return cv_.wait_for(lock, std::chrono::duration<double>(timeout_s), [&] { return arrived_[partner] >= round; });
+}
+void Rendezvous::reset() {
+  std::lock_guard lock(mu_);
+  arrived_.clear();
+}
+
+Collector& Collector::get() {
+  static Collector c;
+  return c;
+}
+void Collector::add(const std::string& name, const Packet& p) {
+  std::lock_guard lock(mu_);
+  seen_[name].push_back(p);
+}
+std::vector<Packet> Collector::packets(const std::string& name) {
+  std::lock_guard lock(mu_);
+  return seen_[name];
+}
+std::vector<int64_t> Collector::seqs(const std::string& name) {
+  std::vector<int64_t> out;
+  for (const auto& p : packets(name)) out.push_back(p.meta().seq);
+  return out;
+}
+void Collector::reset() {
+  std::lock_guard lock(mu_);
+  seen_.clear();
+}
+
+}  // namespace fovea::testing
