@@ -1,5 +1,6 @@
 // Loading graph files: strict JSON, includes with overrides and removals, ${name} placeholders,
 // --set overrides. Every problem found is collected; validation (graph_validate.cpp) follows.
+#include <algorithm>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -224,7 +225,9 @@ struct Loader {
         }
         refs[k] = {s.substr(0, dot), s.substr(dot + 1)};
       }
-      if (ok) g.edges.push_back({refs[0], refs[1], file, ptr});
+      // Edges are a set: the same edge again (a part included through two files) adds nothing.
+      auto same = [&](const EdgeDecl& d) { return d.from.str() == refs[0].str() && d.to.str() == refs[1].str(); };
+      if (ok && std::none_of(g.edges.begin(), g.edges.end(), same)) g.edges.push_back({refs[0], refs[1], file, ptr});
     }
   }
 
