@@ -1,8 +1,8 @@
 # Whole-program checks that are not discovered gtest cases (included from tests/CMakeLists.txt).
 #
 #   schema.graph_files     `fovea schema` accepts every graph file of graphs/, tests/golden/ and
-#                          tests/cli/data/, and
-#                          rejects the bad graphs a schema can catch (tests/schema/check_schema.py)
+#                          tests/cli/data/, and rejects the bad graphs a schema can catch
+#                          (tests/schema/check_schema.py)
 #   golden.cases           `fovea test` over every case folder of tests/golden/
 #   golden.detects_change  an altered expected file makes `fovea test` fail with a diff; --update
 #                          makes it pass again (tests/golden/detects_change_test.cpp)
