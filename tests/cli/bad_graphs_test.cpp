@@ -65,7 +65,8 @@ TEST_P(BadGraph, ValidateReportsEveryExpectedProblem) {
       found = found || ((pointer.empty() || l.find(": " + pointer + ": ") != std::string::npos) &&
                         l.find(contains) != std::string::npos && l.find(in_file) != std::string::npos);
     EXPECT_TRUE(found) << "expected a line with pointer \"" << pointer << "\" and \"" << contains
-                       << "\"; fovea validate wrote:\n" << r.out;
+                       << "\"; fovea validate wrote:\n"
+                       << r.out;
   }
   // One fault per file: no problem beyond the expected ones (and so no cascade of follow-ups).
   EXPECT_EQ(diagnostics.size(), expected[file].size()) << r.out;

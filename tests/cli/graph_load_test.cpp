@@ -73,10 +73,10 @@ TEST_F(GraphFiles, IncludeOverridesParametersKeyByKey) {
   })");
   GraphSpec g = load_ok(top);
   const json& p = g.nodes.at("open").params;
-  EXPECT_EQ(p["size"], 9);          // overridden
-  EXPECT_EQ(p["op"], "open");       // kept from the included file
-  EXPECT_EQ(p["shape"], "rect");    // kept
-  EXPECT_EQ(p["iterations"], 1);    // default filled in by validation
+  EXPECT_EQ(p["size"], 9);        // overridden
+  EXPECT_EQ(p["op"], "open");     // kept from the included file
+  EXPECT_EQ(p["shape"], "rect");  // kept
+  EXPECT_EQ(p["iterations"], 1);  // default filled in by validation
   EXPECT_EQ(g.nodes.at("open").type, "morph.filter");
   EXPECT_EQ(g.nodes.at("open").param_origin.at("size").pointer, "/nodes/open/params/size");
   EXPECT_EQ(fs::path(g.nodes.at("open").param_origin.at("size").file).filename(), "top.json");
@@ -133,7 +133,7 @@ TEST_F(GraphFiles, RelativePathsResolveAgainstTheDeclaringFilesFolder) {
     "nodes": {"log": {"params": {"path": "out/log.jsonl"}}}
   })");
   GraphSpec g = load_ok(top);
-  EXPECT_EQ(g.nodes.at("cam").params["path"], dir("sub/frames"));    // declared in sub/base.json
+  EXPECT_EQ(g.nodes.at("cam").params["path"], dir("sub/frames"));     // declared in sub/base.json
   EXPECT_EQ(g.nodes.at("log").params["path"], dir("out/log.jsonl"));  // overridden in top.json
   EXPECT_EQ(g.nodes.at("cam").base_dir.lexically_normal(), fs::path(dir("sub")));
 }
@@ -257,7 +257,8 @@ TEST_F(GraphFiles, ValidationReportsEveryProblemAtOnce) {
   EXPECT_NE(all.find("inline.json: /nodes/cam/params/rate: -1 is out of range [0, inf]"), std::string::npos) << all;
   EXPECT_NE(all.find("/nodes/conv/params/to: \"lab\" is not one of gray, hsv, ncc"), std::string::npos) << all;
   EXPECT_NE(all.find("/nodes/open/type: unknown node type \"morph.fliter\" (did you mean \"morph.filter\"?)"),
-            std::string::npos) << all;
+            std::string::npos)
+      << all;
   EXPECT_NE(all.find("/nodes/w: missing required parameter \"path\""), std::string::npos) << all;
   EXPECT_NE(all.find("/edges/2: type mismatch: cam.file is text but conv.image takes image"), std::string::npos) << all;
 }
@@ -273,7 +274,8 @@ TEST_F(GraphFiles, SyntaxErrorsCarryLineAndColumn) {
 TEST(StrictJson, DuplicateKeysAreErrorsWithTheirPointer) {
   json doc;
   std::vector<JsonError> errors;
-  EXPECT_FALSE(parse_json_strict(R"({"a": [1, {"k": 1, "m": {"x": 0}, "k": 2}], "b": {"~/": 1, "~/": 2}})", doc, errors));
+  EXPECT_FALSE(
+      parse_json_strict(R"({"a": [1, {"k": 1, "m": {"x": 0}, "k": 2}], "b": {"~/": 1, "~/": 2}})", doc, errors));
   ASSERT_EQ(errors.size(), 2U);
   EXPECT_EQ(errors[0].pointer, "/a/1/k");
   EXPECT_EQ(errors[1].pointer, "/b/~0~1");  // RFC 6901 escapes
@@ -318,7 +320,8 @@ void add_feedback_type(Registry& r) {
   NodeSpec s;
   s.type = "test.feedback";
   s.doc = "in (trigger) and fb (latest) → out";
-  s.inputs = {{"in", "image", InputMode::trigger, "frame", false}, {"fb", "image", InputMode::latest, "fed back", true}};
+  s.inputs = {{"in", "image", InputMode::trigger, "frame", false},
+              {"fb", "image", InputMode::latest, "fed back", true}};
   s.outputs = {{"out", "image", InputMode::trigger, "frame", false}};
   r.add(s, [] { return std::unique_ptr<Node>(); });
 }

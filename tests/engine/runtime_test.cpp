@@ -164,7 +164,8 @@ TEST_F(RuntimeTest, LiveSourceDropsOldestFramesWhenTheGraphFallsBehind) {
   clock.wait_for_sleepers(1);  // frame 9 is queued; the camera waits for frame 10
   EXPECT_EQ(rt.drops(), 8);
   TestGate::get("live").open();
-  clock.advance(0.125);  // frame 10
+  Collector::get().wait_for("sink", 2);  // frames 0 and 9 are through: the graph is idle
+  clock.advance(0.125);                  // frame 10
   rt.wait();
   EXPECT_EQ(Collector::get().seqs("sink"), (std::vector<int64_t>{0, 9, 10}));
   EXPECT_EQ(rt.drops(), 8);
@@ -270,7 +271,9 @@ TEST_F(RuntimeTest, StopEndsARunOfALiveSource) {
   });
   rt.start();
   rt.wait();
-  EXPECT_GE(Collector::get().seqs("sink").size(), 21u);
+  auto seqs = Collector::get().seqs("sink");  // a live source may drop: count by seq, not size
+  ASSERT_FALSE(seqs.empty());
+  EXPECT_GE(seqs.back(), 20);
 }
 
 TEST_F(RuntimeTest, ConfigureFailureNamesTheNode) {

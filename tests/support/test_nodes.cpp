@@ -247,8 +247,15 @@ Collector& Collector::get() {
   return c;
 }
 void Collector::add(const std::string& name, const Packet& p) {
-  std::lock_guard lock(mu_);
-  seen_[name].push_back(p);
+  {
+    std::lock_guard lock(mu_);
+    seen_[name].push_back(p);
+  }
+  cv_.notify_all();
+}
+void Collector::wait_for(const std::string& name, size_t n) {
+  std::unique_lock lock(mu_);
+  cv_.wait(lock, [&] { return seen_[name].size() >= n; });
 }
 std::vector<Packet> Collector::packets(const std::string& name) {
   std::lock_guard lock(mu_);

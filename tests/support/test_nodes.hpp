@@ -65,10 +65,13 @@ class Collector {
   void add(const std::string& name, const Packet& p);
   std::vector<Packet> packets(const std::string& name);
   std::vector<int64_t> seqs(const std::string& name);
+  // Blocks until the sink `name` holds at least n packets.
+  void wait_for(const std::string& name, size_t n);
   void reset();
 
  private:
   std::mutex mu_;
+  std::condition_variable cv_;
   std::map<std::string, std::vector<Packet>> seen_;
 };
 
