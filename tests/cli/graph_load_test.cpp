@@ -271,7 +271,7 @@ TEST_F(GraphFiles, SyntaxErrorsCarryLineAndColumn) {
   EXPECT_EQ(format(r.errors[0]).rfind("broken.json:3:17: not valid JSON: ", 0), 0U) << format(r.errors[0]);
 }
 
-TEST(StrictJson, DuplicateKeysAreErrorsWithTheirPointer) {
+TEST(GraphStrictJson, DuplicateKeysAreErrorsWithTheirPointer) {
   json doc;
   std::vector<JsonError> errors;
   EXPECT_FALSE(
@@ -282,7 +282,7 @@ TEST(StrictJson, DuplicateKeysAreErrorsWithTheirPointer) {
   EXPECT_EQ(doc["a"][1]["k"], 2);           // the document is still built, for the other checks
 }
 
-TEST(StrictJson, TrailingTextAndEmptyInputAreSyntaxErrors) {
+TEST(GraphStrictJson, TrailingTextAndEmptyInputAreSyntaxErrors) {
   json doc;
   std::vector<JsonError> errors;
   EXPECT_FALSE(parse_json_strict("{} {}", doc, errors));
