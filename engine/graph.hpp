@@ -10,17 +10,12 @@
 
 #include "engine/diagnostic.hpp"
 #include "engine/packet.hpp"
+#include "engine/params.hpp"
 #include "engine/registry.hpp"
 
 namespace fovea {
 
 inline constexpr int kGraphFormatVersion = 1;
-
-// Where a parameter value was written: messages point there, relative paths resolve there.
-struct ParamOrigin {
-  std::string file, pointer;
-  std::filesystem::path base_dir;
-};
 
 struct NodeDecl {
   std::string id;

@@ -10,27 +10,6 @@ namespace fovea {
 
 namespace {
 
-// Levenshtein distance, for "did you mean" hints on misspelt types and ports.
-size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j)
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-
-std::string suggest(const std::string& word, const std::vector<std::string>& known) {
-  std::string best;
-  size_t best_d = std::max<size_t>(3, word.size() / 3) + 1;
-  for (const auto& k : known)
-    if (size_t d = edit_distance(word, k); d < best_d) best_d = d, best = k;
-  return best.empty() ? "" : " (did you mean \"" + best + "\"?)";
-}
-
 template <class V>
 std::vector<std::string> names(const V& v) {
   std::vector<std::string> out;
@@ -45,29 +24,12 @@ std::string join(const std::vector<std::string>& v) {
 }
 
 void check_params(NodeDecl& n, const NodeSpec& spec, Diagnostics& errors) {
-  json out = json::object();
-  for (const auto& [key, value] : n.params.items()) {
+  auto origin = [&](const std::string& key) {
     auto o = n.param_origin.find(key);
-    ParamOrigin origin = o != n.param_origin.end() ? o->second : ParamOrigin{n.file, n.pointer + "/params/" + pointer_escape(key), n.base_dir};
-    const ParamSpec* p = spec.param(key);
-    if (!p) {
-      errors.push_back({origin.file, origin.pointer,
-                        "unknown parameter \"" + key + "\" of " + spec.type + suggest(key, names(spec.params)) +
-                            " (known: " + join(names(spec.params)) + ")"});
-      continue;
-    }
-    if (auto why = check_param_value(*p, value); !why.empty()) {
-      errors.push_back({origin.file, origin.pointer, why});
-      continue;
-    }
-    out[key] = p->type == ParamType::path ? json(resolve_path(value.get<std::string>(), origin.base_dir)) : value;
-  }
-  for (const auto& p : spec.params) {
-    if (n.params.contains(p.name)) continue;
-    if (p.required()) errors.push_back({n.file, n.pointer, "missing required parameter \"" + p.name + "\" of " + spec.type + ": " + p.doc});
-    else out[p.name] = p.default_value;
-  }
-  n.params = std::move(out);
+    return o != n.param_origin.end() ? o->second
+                                     : ParamOrigin{n.file, n.pointer + "/params/" + pointer_escape(key), n.base_dir};
+  };
+  n.params = complete_params(spec, n.params, origin, n.file, n.pointer, errors);
 }
 
 }  // namespace
@@ -79,7 +41,7 @@ Diagnostics validate_graph(GraphSpec& g, const Registry& registry) {
     const NodeSpec* spec = registry.find(n.type);
     if (!spec) {
       errors.push_back({n.file, n.pointer + "/type",
-                        "unknown node type \"" + n.type + "\"" + suggest(n.type, registry.type_names()) +
+                        "unknown node type \"" + n.type + "\"" + did_you_mean(n.type, registry.type_names()) +
                             "; `fovea ops` lists the types"});
       continue;
     }
@@ -101,11 +63,11 @@ Diagnostics validate_graph(GraphSpec& g, const Registry& registry) {
     auto fs = specs.find(e.from.node), ts = specs.find(e.to.node);
     bool ok = true;
     if (!g.nodes.contains(e.from.node)) {
-      errors.push_back({e.file, e.pointer + "/0", "no node \"" + e.from.node + "\"" + suggest(e.from.node, [&] { std::vector<std::string> v; for (auto& [k, _] : g.nodes) v.push_back(k); return v; }())});
+      errors.push_back({e.file, e.pointer + "/0", "no node \"" + e.from.node + "\"" + did_you_mean(e.from.node, [&] { std::vector<std::string> v; for (auto& [k, _] : g.nodes) v.push_back(k); return v; }())});
       ok = false;
     }
     if (!g.nodes.contains(e.to.node)) {
-      errors.push_back({e.file, e.pointer + "/1", "no node \"" + e.to.node + "\"" + suggest(e.to.node, [&] { std::vector<std::string> v; for (auto& [k, _] : g.nodes) v.push_back(k); return v; }())});
+      errors.push_back({e.file, e.pointer + "/1", "no node \"" + e.to.node + "\"" + did_you_mean(e.to.node, [&] { std::vector<std::string> v; for (auto& [k, _] : g.nodes) v.push_back(k); return v; }())});
       ok = false;
     }
     if (!ok || fs == specs.end() || ts == specs.end()) {
@@ -116,12 +78,12 @@ Diagnostics validate_graph(GraphSpec& g, const Registry& registry) {
     const PortSpec* in = ts->second->input(e.to.port);
     if (!out) {
       errors.push_back({e.file, e.pointer + "/0", fs->second->type + " has no output \"" + e.from.port + "\"" +
-                                                      suggest(e.from.port, names(fs->second->outputs)) +
+                                                      did_you_mean(e.from.port, names(fs->second->outputs)) +
                                                       " (outputs: " + join(names(fs->second->outputs)) + ")"});
     }
     if (!in) {
       errors.push_back({e.file, e.pointer + "/1", ts->second->type + " has no input \"" + e.to.port + "\"" +
-                                                      suggest(e.to.port, names(ts->second->inputs)) +
+                                                      did_you_mean(e.to.port, names(ts->second->inputs)) +
                                                       " (inputs: " + join(names(ts->second->inputs)) + ")"});
     }
     if (!out || !in) {

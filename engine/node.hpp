@@ -67,6 +67,7 @@ class Context {
     return p ? &p.as<T>() : nullptr;
   }
   const Packet& packet(int index) const { return inputs_[static_cast<size_t>(index)]; }
+  const Packet& packet(In<AnyPacket> port) const { return packet(port.index); }
   size_t input_count() const { return inputs_.size(); }
 
   template <class T>
@@ -76,6 +77,10 @@ class Context {
   }
   // Sends a received packet on unchanged (pass-through nodes, gates, sinks that fan out).
   void forward(int out_index, const Packet& p) { outputs_[static_cast<size_t>(out_index)] = p; }
+  template <class T>
+  void forward(Out<T> port, const Packet& p) {
+    forward(port.index, p);
+  }
 
   void emit(std::string name, json payload = json::object());
 

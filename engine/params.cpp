@@ -1,5 +1,6 @@
 #include "engine/params.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -93,40 +94,76 @@ std::string resolve_path(const std::string& value, const std::filesystem::path& 
   return (base_dir / p).lexically_normal().string();
 }
 
-json complete_params(const NodeSpec& spec, const json& given, const std::filesystem::path& base_dir,
-                     const std::string& file, const std::string& pointer, Diagnostics& errors) {
+namespace {
+std::string join_names(const std::vector<ParamSpec>& v) {
+  std::string s;
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i].name;
+  return s;
+}
+
+// Levenshtein distance, for "did you mean" hints.
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+}  // namespace
+
+std::string did_you_mean(const std::string& word, const std::vector<std::string>& known) {
+  std::string best;
+  size_t best_d = std::max<size_t>(3, word.size() / 3) + 1;
+  for (const auto& k : known)
+    if (size_t d = edit_distance(word, k); d < best_d) best_d = d, best = k;
+  return best.empty() ? "" : " (did you mean \"" + best + "\"?)";
+}
+
+json complete_params(const NodeSpec& spec, const json& given, const ParamOriginFn& origin_of,
+                     const std::string& node_file, const std::string& node_pointer, Diagnostics& errors) {
   json out = json::object();
   if (!given.is_null() && !given.is_object()) {
-    errors.push_back({file, pointer, "\"params\" must be an object"});
+    errors.push_back({node_file, node_pointer + "/params", "\"params\" must be an object"});
     return out;
   }
   if (given.is_object()) {
     for (const auto& [key, value] : given.items()) {
+      ParamOrigin where = origin_of(key);
       const ParamSpec* p = spec.param(key);
       if (!p) {
-        std::string known;
-        for (size_t i = 0; i < spec.params.size(); ++i) known += (i ? ", " : "") + spec.params[i].name;
-        errors.push_back({file, pointer + "/" + pointer_escape(key),
-                          "unknown parameter '" + key + "' of " + spec.type +
-                              (known.empty() ? " (it has none)" : " (known: " + known + ")")});
+        std::vector<std::string> known;
+        for (const auto& sp : spec.params) known.push_back(sp.name);
+        errors.push_back({where.file, where.pointer,
+                          "unknown parameter \"" + key + "\" of " + spec.type + did_you_mean(key, known) +
+                              (known.empty() ? " (it has none)" : " (known: " + join_names(spec.params) + ")")});
         continue;
       }
       if (auto why = check_param_value(*p, value); !why.empty()) {
-        errors.push_back({file, pointer + "/" + pointer_escape(key), why});
+        errors.push_back({where.file, where.pointer, why});
         continue;
       }
-      out[key] = p->type == ParamType::path ? json(resolve_path(value.get<std::string>(), base_dir)) : value;
+      out[key] = p->type == ParamType::path ? json(resolve_path(value.get<std::string>(), where.base_dir)) : value;
     }
   }
   for (const auto& p : spec.params) {
-    if (out.contains(p.name) || (given.is_object() && given.contains(p.name))) continue;
-    if (p.required()) {
-      errors.push_back({file, pointer, "missing required parameter '" + p.name + "' of " + spec.type});
-      continue;
-    }
-    out[p.name] = p.default_value;
+    if (given.is_object() && given.contains(p.name)) continue;
+    if (p.required())
+      errors.push_back({node_file, node_pointer,
+                        "missing required parameter \"" + p.name + "\" of " + spec.type + ": " + p.doc});
+    else
+      out[p.name] = p.default_value;
   }
   return out;
+}
+
+json complete_params(const NodeSpec& spec, const json& given, const std::filesystem::path& base_dir,
+                     const std::string& file, const std::string& pointer, Diagnostics& errors) {
+  auto origin = [&](const std::string& key) { return ParamOrigin{file, pointer + "/" + pointer_escape(key), base_dir}; };
+  return complete_params(spec, given, origin, file, pointer, errors);
 }
 
 }  // namespace fovea

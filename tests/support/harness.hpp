@@ -57,12 +57,13 @@ class NodeHarness {
 
  private:
   MetaPtr next_meta() const;
+  // The clock and bus outlive the node, which may hold a subscription on the bus.
+  ManualClock clock_;
+  EventBus bus_;
   const NodeSpec* spec_;
   std::unique_ptr<Node> node_;
   json params_;
   std::filesystem::path base_dir_;
-  ManualClock clock_;
-  EventBus bus_;
   std::vector<Packet> inputs_, outputs_;
   std::vector<Origin> origins_;
   std::vector<Event> last_events_, all_events_;
