@@ -203,7 +203,10 @@ struct Runtime::Impl {
       Context ctx(*pn.spec, in, outs, w->meta, &w->events[static_cast<size_t>(local)], clock->now(), pn.origins.data());
       auto t0 = std::chrono::steady_clock::now();
       try {
-        nodes[static_cast<size_t>(node)]->process(ctx);
+        // Isolated: a node that runs parallel work of its own (OpenCV on TBB, a plugin) must not
+        // pick up another node's task while it waits, which would break per-node ordering and
+        // re-enter this thread's input buffer.
+        tbb::this_task_arena::isolate([&] { nodes[static_cast<size_t>(node)]->process(ctx); });
       } catch (const std::exception& e) {
         for (auto& o : outs) o = Packet();
         st.errors.fetch_add(1, std::memory_order_relaxed);
