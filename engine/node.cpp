@@ -31,6 +31,12 @@ void Context::emit(std::string name, json payload) {
   events_->push_back(std::move(e));  // the runtime fills `node` and publishes in wave order
 }
 
+std::string Context::wrong_type(int index, const Packet& p) const {
+  const PortSpec& port = spec_->inputs[static_cast<size_t>(index)];
+  std::string from = p.origin() ? " from " + p.origin()->node + "." + p.origin()->port : "";
+  return "input " + port.name + " takes " + port.type + " but received a " + p.type().name + " packet" + from;
+}
+
 void Context::set_pose(const Pose& pose) {
   auto m = std::make_shared<WaveMeta>(*meta_);
   m->pose = pose;

@@ -64,7 +64,10 @@ class Context {
   template <class T>
   const T* in(In<T> port) const {
     const Packet& p = inputs_[static_cast<size_t>(port.index)];
-    return p ? &p.as<T>() : nullptr;
+    if (!p) return nullptr;
+    if (const T* v = p.try_as<T>()) return v;
+    // Only an `any` output (a gate, a pass-through) can bring the wrong type past validation.
+    throw std::runtime_error(wrong_type(port.index, p));
   }
   const Packet& packet(int index) const { return inputs_[static_cast<size_t>(index)]; }
   const Packet& packet(In<AnyPacket> port) const { return packet(port.index); }
@@ -97,6 +100,7 @@ class Context {
   bool eos() const { return eos_; }
 
  private:
+  std::string wrong_type(int index, const Packet& p) const;
   const NodeSpec* spec_;
   std::span<const Packet> inputs_;
   std::span<Packet> outputs_;

@@ -36,11 +36,18 @@ class JsonlSink::LineWriter {
     const std::string text = line.dump();
     std::lock_guard lock(mu_);
     if (!out_) return;
+    // Every sink on "-" shares std::cout: one process-wide lock keeps their lines whole.
+    std::unique_lock<std::mutex> stdout_lock;
+    if (out_ == &std::cout) stdout_lock = std::unique_lock(stdout_mutex());
     *out_ << text << '\n';
     out_->flush();
   }
 
  private:
+  static std::mutex& stdout_mutex() {
+    static std::mutex m;
+    return m;
+  }
   std::mutex mu_;
   std::ofstream file_;
   std::ostream* out_ = nullptr;

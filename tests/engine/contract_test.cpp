@@ -167,3 +167,16 @@ TEST(Harness, DrivesANodeAndRecordsItsEvents) {
 
 }  // namespace
 }  // namespace fovea::testing
+
+namespace fovea::testing {
+namespace {
+
+TEST(Context, AWronglyTypedPacketIsANamedError) {
+  NodeHarness h(test_registry(), "test.add");
+  h.push("a", Text{"not json"});  // what an `any` output could deliver past validation
+  EXPECT_FALSE(h.step());
+  EXPECT_EQ(h.error(), "input a takes json but received a text packet");
+}
+
+}  // namespace
+}  // namespace fovea::testing
