@@ -267,7 +267,7 @@ TEST_F(RuntimeTest, StopEndsARunOfALiveSource) {
     "edges": [["cam.out", "sink.in"]]})");
   Runtime rt(test_registry(), g, {});
   rt.on_wave([&](const WaveMeta& m) {
-    if (m.seq == 20) rt.stop();
+    if (m.seq >= 20) rt.stop();  // >=: a live source may drop frame 20 itself
   });
   rt.start();
   rt.wait();
