@@ -34,6 +34,7 @@ struct Wave {
   const SourcePlan* plan = nullptr;
   std::vector<Packet> outputs;                  // flat: plan->out_offset[local] + port
   std::unique_ptr<std::atomic<int>[]> pending;  // per local node: trigger preds left + turn token
+  std::unique_ptr<int64_t[]> turn;              // per local node: this wave's place in the node's order
   std::atomic<int> remaining{0};                // local nodes not yet finished
   std::vector<std::vector<Event>> events;       // per local node, published at completion
   std::vector<std::pair<int, Packet>> deferred_latest;  // deterministic mode: applied at completion
@@ -49,15 +50,28 @@ struct Runtime::Impl {
   EventBus bus;
   GraphPlan plan;
   std::vector<std::unique_ptr<Node>> nodes;
+  // With the runtime's own SteadyClock, ctx.now() is derived from the timing read of the same
+  // call: steady seconds minus this offset (one clock read per node call instead of two).
+  bool steady = false;
+  double steady_offset = 0;
 
   struct NodeState {
-    std::mutex mu;
-    std::deque<Wave*> fifo;  // waves admitted that include this node, in ticket order
+    // The node's order of waves without a lock: wave number i of this node takes slot i % cap;
+    // its turn comes with the second of two arrivals (its admission, the end of wave i - 1 here).
+    // cap >= waves in flight, so a slot is free again before it is reused.
+    struct TurnSlot {
+      std::atomic<Wave*> wave{nullptr};
+      std::atomic<int> arrivals{0};
+    };
+    std::unique_ptr<TurnSlot[]> ring;
+    int64_t admitted = 0;  // under admit_mu
+    bool feeds_latest = false;
     DurationHistogram hist;
     std::atomic<int64_t> calls{0}, skips{0}, errors{0}, drops{0};
     std::atomic<Lifecycle> state{Lifecycle::created};
   };
   std::vector<std::unique_ptr<NodeState>> state;
+  size_t turn_cap = 2;
   struct LatestSlot {
     std::mutex mu;
     Packet packet;
@@ -85,6 +99,18 @@ struct Runtime::Impl {
   std::atomic<int64_t> completed{0};
   std::function<void(const WaveMeta&)> on_wave;
 
+  // File sources without a period are pulled: a worker captures their next wave as soon as a
+  // slot is free (no source thread, no hand-over between threads per wave).
+  struct PulledSource {
+    int node = -1;
+    int64_t seq = 0;
+    bool capturing = false;
+    bool done = false;
+  };
+  std::vector<PulledSource> pulled;  // guarded by flow_mu
+  bool pulling = false;
+  int waiting_threads = 0;           // source threads that may wait on flow_cv
+
   std::atomic<bool> stopping{false};
   std::atomic<bool> is_running{false};
   std::vector<std::thread> source_threads;
@@ -99,6 +125,10 @@ struct Runtime::Impl {
     else if (opt.deterministic) own_clock = std::make_unique<ManualClock>(), clock = own_clock.get();
     else own_clock = std::make_unique<SteadyClock>(), clock = own_clock.get();
     plan = make_plan(graph, registry);
+    if (!opt.clock && !opt.deterministic) {
+      steady = true;
+      steady_offset = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count() - clock->now();
+    }
     int threads = opt.threads > 0 ? opt.threads : static_cast<int>(std::thread::hardware_concurrency());
     threads = std::max(1, threads);
     // No slot is reserved for callers: source threads only hand waves in, workers run them. TBB's
@@ -107,7 +137,14 @@ struct Runtime::Impl {
                                                         static_cast<size_t>(threads) + 1);
     arena = std::make_unique<tbb::task_arena>(threads, 0);
     max_in_flight = opt.deterministic ? 1 : (opt.max_in_flight > 0 ? opt.max_in_flight : threads + 1);
-    for (size_t i = 0; i < plan.nodes.size(); ++i) state.push_back(std::make_unique<NodeState>());
+    turn_cap = static_cast<size_t>(max_in_flight) + 1;
+    for (size_t i = 0; i < plan.nodes.size(); ++i) {
+      auto st = std::make_unique<NodeState>();
+      st->ring = std::make_unique<NodeState::TurnSlot[]>(turn_cap);
+      st->ring[0].arrivals.store(1);  // wave 0 has no predecessor here
+      for (const auto& slots : plan.nodes[i].latest_out) st->feeds_latest = st->feeds_latest || !slots.empty();
+      state.push_back(std::move(st));
+    }
     for (int i = 0; i < plan.latest_slots; ++i) latest.push_back(std::make_unique<LatestSlot>());
     for (const auto& pn : plan.nodes) {
       const NodeDecl& decl = graph.nodes.at(pn.id);
@@ -143,8 +180,7 @@ struct Runtime::Impl {
 
   // ---- running one node of one wave ----------------------------------------------------------
 
-  void gather_inputs(const PlanNode& pn, const Wave& w, std::vector<Packet>& in) {
-    in.resize(pn.inputs.size());
+  void gather_inputs(const PlanNode& pn, const Wave& w, std::span<Packet> in) {
     for (size_t k = 0; k < pn.inputs.size(); ++k) {
       const InputBinding& b = pn.inputs[k];
       if (b.latest_slot >= 0) {
@@ -190,7 +226,18 @@ struct Runtime::Impl {
     int node = sp.nodes[static_cast<size_t>(local)];
     const PlanNode& pn = plan.nodes[static_cast<size_t>(node)];
     NodeState& st = *state[static_cast<size_t>(node)];
-    thread_local std::vector<Packet> in;
+    // Inputs on the stack for the usual few ports (a thread_local vector costs two TLS look-ups
+    // per call in a shared library).
+    constexpr size_t kInline = 8;
+    Packet inline_in[kInline];
+    std::vector<Packet> heap_in;
+    std::span<Packet> in;
+    if (pn.inputs.size() <= kInline) {
+      in = std::span<Packet>(inline_in, pn.inputs.size());
+    } else {
+      heap_in.resize(pn.inputs.size());
+      in = heap_in;
+    }
     gather_inputs(pn, *w, in);
     bool any = false, missing = false;
     for (size_t k = 0; k < pn.inputs.size(); ++k) {
@@ -200,8 +247,9 @@ struct Runtime::Impl {
     }
     std::span<Packet> outs(w->outputs.data() + sp.out_offset[static_cast<size_t>(local)], pn.spec->outputs.size());
     if (any && !missing) {
-      Context ctx(*pn.spec, in, outs, w->meta, &w->events[static_cast<size_t>(local)], clock->now(), pn.origins.data());
       auto t0 = std::chrono::steady_clock::now();
+      double now = steady ? std::chrono::duration<double>(t0.time_since_epoch()).count() - steady_offset : clock->now();
+      Context ctx(*pn.spec, in, outs, w->meta, &w->events[static_cast<size_t>(local)], now, pn.origins.data());
       try {
         // Isolated: a node that runs parallel work of its own (OpenCV on TBB, a plugin) must not
         // pick up another node's task while it waits, which would break per-node ordering and
@@ -213,30 +261,28 @@ struct Runtime::Impl {
         error_event(w->events[static_cast<size_t>(local)], pn.id, *w->meta, e.what());
       }
       st.hist.record(seconds_since(t0));
-      st.calls.fetch_add(1, std::memory_order_relaxed);
+      // One process() of a node at a time (its FIFO turn): a single writer needs no RMW.
+      st.calls.store(st.calls.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
       for (auto& e : w->events[static_cast<size_t>(local)]) e.node = pn.id;
-      publish_latest(w, node, outs);
+      if (st.feeds_latest) publish_latest(w, node, outs);
     } else {
-      st.skips.fetch_add(1, std::memory_order_relaxed);
+      st.skips.store(st.skips.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
     }
-    for (size_t k = 0; k < in.size(); ++k) in[k] = Packet();  // release packets promptly
   }
 
-  // Gives the node's turn to the next wave in its FIFO; returns that wave if it became ready.
-  void pass_turn(int node, Wave* w, std::vector<std::pair<Wave*, int>>& ready) {
-    NodeState& st = *state[static_cast<size_t>(node)];
-    Wave* next = nullptr;
-    {
-      std::lock_guard lock(st.mu);
-      st.fifo.pop_front();
-      if (!st.fifo.empty()) next = st.fifo.front();
-    }
-    (void)w;
-    if (next) {
-      int local = next->plan->local_of[static_cast<size_t>(node)];
-      if (next->pending[static_cast<size_t>(local)].fetch_sub(1, std::memory_order_acq_rel) == 1)
-        ready.emplace_back(next, local);
-    }
+  // The arrival that completes a slot's pair gives that wave its turn at the node.
+  void arrive(NodeState& st, int64_t index, int node, std::vector<std::pair<Wave*, int>>& ready) {
+    auto& slot = st.ring[static_cast<size_t>(index) % turn_cap];
+    if (slot.arrivals.fetch_add(1, std::memory_order_acq_rel) != 1) return;
+    slot.arrivals.store(0, std::memory_order_relaxed);
+    Wave* next = slot.wave.load(std::memory_order_acquire);
+    int local = next->plan->local_of[static_cast<size_t>(node)];
+    if (next->pending[static_cast<size_t>(local)].fetch_sub(1, std::memory_order_acq_rel) == 1) ready.emplace_back(next, local);
+  }
+
+  // Gives the node's turn to its next wave.
+  void pass_turn(int node, Wave* w, int local, std::vector<std::pair<Wave*, int>>& ready) {
+    arrive(*state[static_cast<size_t>(node)], w->turn[static_cast<size_t>(local)] + 1, node, ready);
   }
 
   void execute(Wave* w, int local) {
@@ -261,7 +307,7 @@ struct Runtime::Impl {
     int node = sp.nodes[static_cast<size_t>(local)];
     for (int succ : sp.succ[static_cast<size_t>(local)])
       if (w->pending[static_cast<size_t>(succ)].fetch_sub(1, std::memory_order_acq_rel) == 1) ready.emplace_back(w, succ);
-    if (local != 0) pass_turn(node, w, ready);
+    if (local != 0) pass_turn(node, w, local, ready);
     if (w->remaining.fetch_sub(1, std::memory_order_acq_rel) == 1) complete(w);
   }
 
@@ -284,6 +330,7 @@ struct Runtime::Impl {
     const SourcePlan& sp = *w->plan;
     size_t n = sp.nodes.size();
     w->pending = std::make_unique<std::atomic<int>[]>(n);
+    w->turn = std::make_unique<int64_t[]>(n);
     for (size_t l = 1; l < n; ++l) w->pending[l].store(sp.npred[l] + 1, std::memory_order_relaxed);
     w->remaining.store(static_cast<int>(n), std::memory_order_relaxed);
     std::vector<std::pair<Wave*, int>> ready;
@@ -296,9 +343,10 @@ struct Runtime::Impl {
       }
       for (size_t l = 1; l < n; ++l) {
         NodeState& st = *state[static_cast<size_t>(sp.nodes[l])];
-        std::lock_guard nl(st.mu);
-        st.fifo.push_back(w);
-        if (st.fifo.size() == 1 && w->pending[l].fetch_sub(1, std::memory_order_acq_rel) == 1) ready.emplace_back(w, static_cast<int>(l));
+        int64_t index = st.admitted++;
+        w->turn[l] = index;
+        st.ring[static_cast<size_t>(index) % turn_cap].wave.store(w, std::memory_order_release);
+        arrive(st, index, sp.nodes[l], ready);
       }
     }
     arena->execute([&] {
@@ -347,8 +395,61 @@ struct Runtime::Impl {
         ++in_flight;
       }
     }
-    flow_cv.notify_all();
+    notify_flow();
     for (auto& lw : next_live) admit(std::move(lw));
+    if (pulling) pump();
+  }
+
+  bool idle_locked() const {
+    if (in_flight != 0 || !live_pending.empty()) return false;
+    for (const auto& p : pulled)
+      if (!p.done || p.capturing) return false;
+    return true;
+  }
+  void notify_flow() {
+    bool wake;
+    {
+      std::lock_guard lock(flow_mu);
+      wake = waiting_threads > 0 || idle_locked() || stopping.load();
+    }
+    if (wake) flow_cv.notify_all();
+  }
+
+  // Starts a capture for every pulled source that is free while slots are free.
+  void pump() {
+    for (;;) {
+      PulledSource* src = nullptr;
+      {
+        std::lock_guard lock(flow_mu);
+        if (in_flight >= max_in_flight) return;
+        for (auto& p : pulled) {
+          if (stopping.load()) p.done = true;
+          if (!p.done && !p.capturing) {
+            src = &p;
+            break;
+          }
+        }
+        if (!src) return;
+        src->capturing = true;
+        ++in_flight;
+      }
+      arena->execute([this, src] { tasks.run([this, src] { capture_pulled(*src); }); });
+    }
+  }
+
+  void capture_pulled(PulledSource& src) {
+    bool eos = false;
+    auto w = capture(src.node, src.seq, clock->now(), eos);
+    {
+      std::lock_guard lock(flow_mu);
+      ++src.seq;
+      src.capturing = false;
+      if (eos || (opt.max_frames > 0 && src.seq >= opt.max_frames) || stopping.load()) src.done = true;
+      if (!w) --in_flight;
+    }
+    if (w) admit(std::move(w));
+    else notify_flow();
+    pump();
   }
 
   // ---- sources ----------------------------------------------------------------------------------
@@ -367,7 +468,7 @@ struct Runtime::Impl {
     const PlanNode& pn = plan.nodes[static_cast<size_t>(node)];
     NodeState& st = *state[static_cast<size_t>(node)];
     auto w = new_wave(node, wave_meta(node, seq, stamp));
-    std::vector<Packet> in;
+    std::vector<Packet> in(pn.inputs.size());
     gather_inputs(pn, *w, in);
     std::span<Packet> outs(w->outputs.data(), pn.spec->outputs.size());
     Context ctx(*pn.spec, in, outs, w->meta, &w->events[0], clock->now(), pn.origins.data());
@@ -454,14 +555,23 @@ struct Runtime::Impl {
   }
 
   void run_threaded() {
-    for (size_t i = 0; i < plan.nodes.size(); ++i)
-      if (plan.nodes[i].spec->source != SourceKind::none)
-        source_threads.emplace_back([this, i] { source_loop(static_cast<int>(i)); });
+    for (size_t i = 0; i < plan.nodes.size(); ++i) {
+      const auto& pn = plan.nodes[i];
+      if (pn.spec->source == SourceKind::none) continue;
+      if (pn.spec->source == SourceKind::file && nodes[i]->period() <= 0) {
+        pulled.push_back({static_cast<int>(i)});
+        continue;
+      }
+      if (pn.spec->source == SourceKind::file) ++waiting_threads;
+      source_threads.emplace_back([this, i] { source_loop(static_cast<int>(i)); });
+    }
+    pulling = !pulled.empty();
+    if (pulling) pump();
     for (auto& t : source_threads) t.join();
     source_threads.clear();
     {
       std::unique_lock lock(flow_mu);
-      flow_cv.wait(lock, [&] { return in_flight == 0 && live_pending.empty(); });
+      flow_cv.wait(lock, [&] { return idle_locked(); });
     }
     arena->execute([&] { tasks.wait(); });
   }

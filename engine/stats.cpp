@@ -9,13 +9,25 @@ json NodeStats::to_json() const {
           {"errors", errors}, {"drops", drops}, {"mean_ms", mean_ms}, {"p99_ms", p99_ms}};
 }
 
+// Bucket floor(8 log2 ns) without log2(): the exponent from frexp, the eighth from a table of
+// 2^(k/8). Single writer (one process() of a node at a time): relaxed load + store, no RMW.
 void DurationHistogram::record(double seconds) {
+  static constexpr double kEighths[8] = {1.0, 1.0905077326652577, 1.189207115002721, 1.2968395546510096,
+                                         1.4142135623730951, 1.5422108254079407, 1.681792830507429, 1.8340080864093424};
   double ns = seconds * 1e9;
-  int b = ns <= 1 ? 0 : static_cast<int>(std::log2(ns) * 8);
+  int b = 0;
+  if (ns > 1) {
+    int e = 0;
+    double m = std::frexp(ns, &e) * 2;  // ns = m · 2^(e-1), m in [1, 2)
+    int k = 7;
+    while (k > 0 && m < kEighths[k]) --k;
+    b = (e - 1) * 8 + k;
+  }
   if (b >= kBuckets) b = kBuckets - 1;
-  buckets_[static_cast<size_t>(b)].fetch_add(1, std::memory_order_relaxed);
-  count_.fetch_add(1, std::memory_order_relaxed);
-  total_ns_.fetch_add(static_cast<int64_t>(ns), std::memory_order_relaxed);
+  auto bump = [](std::atomic<int64_t>& a, int64_t d) { a.store(a.load(std::memory_order_relaxed) + d, std::memory_order_relaxed); };
+  bump(buckets_[static_cast<size_t>(b)], 1);
+  bump(count_, 1);
+  bump(total_ns_, static_cast<int64_t>(ns));
 }
 
 int64_t DurationHistogram::count() const { return count_.load(std::memory_order_relaxed); }
