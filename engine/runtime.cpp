@@ -440,15 +440,17 @@ struct Runtime::Impl {
   void capture_pulled(PulledSource& src) {
     bool eos = false;
     auto w = capture(src.node, src.seq, clock->now(), eos);
+    bool produced = w != nullptr;
+    // Admit before releasing the source: its next capture must get a later ticket.
+    if (produced) admit(std::move(w));
     {
       std::lock_guard lock(flow_mu);
       ++src.seq;
       src.capturing = false;
       if (eos || (opt.max_frames > 0 && src.seq >= opt.max_frames) || stopping.load()) src.done = true;
-      if (!w) --in_flight;
+      if (!produced) --in_flight;
     }
-    if (w) admit(std::move(w));
-    else notify_flow();
+    notify_flow();
     pump();
   }
 
@@ -475,7 +477,7 @@ struct Runtime::Impl {
     auto t0 = std::chrono::steady_clock::now();
     bool failed = false;
     try {
-      nodes[static_cast<size_t>(node)]->process(ctx);
+      tbb::this_task_arena::isolate([&] { nodes[static_cast<size_t>(node)]->process(ctx); });
     } catch (const std::exception& e) {
       failed = true;
       for (auto& o : outs) o = Packet();
