@@ -1,7 +1,14 @@
 # Packaging test (STYLE §10): install Fovea into a scratch prefix, build the out-of-tree plugin in
 # tests/package/plugin/ with find_package(fovea), and run a graph that uses its node through the
 # installed CLI. Included from tests/CMakeLists.txt.
-if(NOT FOVEA_INSTALL)
+# The root includes cmake/FoveaInstall.cmake, which declares FOVEA_INSTALL, after tests/: on a
+# first configure the option is not set yet, so fall back to its default.
+if(DEFINED FOVEA_INSTALL)
+  set(fovea_install_rules ${FOVEA_INSTALL})
+else()
+  set(fovea_install_rules ${FOVEA_TOP_LEVEL})
+endif()
+if(NOT fovea_install_rules)
   return()
 endif()
 
