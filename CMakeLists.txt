@@ -39,7 +39,8 @@ target_include_directories(fovea_engine PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/fovea>)
 target_link_libraries(fovea_engine PUBLIC opencv_core nlohmann_json::nlohmann_json TBB::tbb
   PRIVATE spdlog::spdlog Threads::Threads ${CMAKE_DL_LIBS})
-target_include_directories(fovea_engine SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_include_directories(fovea_engine SYSTEM PUBLIC $<BUILD_INTERFACE:${OpenCV_INCLUDE_DIRS}>)
+target_compile_features(fovea_engine PUBLIC cxx_std_20)  # consumers (plugins) need C++20 too
 target_compile_definitions(fovea_engine PUBLIC FOVEA_VERSION="${PROJECT_VERSION}")
 fovea_warnings(fovea_engine)
 

@@ -150,8 +150,10 @@ struct Loader {
         return;
       }
     std::string text;
-    if (!read_file(path, text)) {
-      error(file, ptr, "cannot read include \"" + as_written + "\" (" + path.lexically_normal().string() + ")");
+    // Only regular files: a FIFO or a device (/dev/stdin) would block the loader.
+    if (!fs::is_regular_file(path, ec) || !read_file(path, text)) {
+      error(file, ptr, "cannot read include \"" + as_written + "\" (" + path.lexically_normal().string() +
+                           (fs::exists(path, ec) && !fs::is_regular_file(path, ec) ? ": not a regular file)" : ")"));
       return;
     }
     stack.push_back(key);

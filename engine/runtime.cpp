@@ -297,7 +297,7 @@ struct Runtime::Impl {
       while (ready.size() > 1) {
         auto [w2, l2] = ready.back();
         ready.pop_back();
-        tasks.run([this, w2, l2] { execute(w2, l2); });
+        tasks.run([this, w2 = w2, l2 = l2] { execute(w2, l2); });
       }
     }
   }
