@@ -50,6 +50,8 @@ Diagnostics validate_graph(GraphSpec& g, const Registry& registry) {
   }
 
   // Edges: endpoints exist, types match, one edge per input.
+  std::vector<std::string> node_ids;  // for did-you-mean hints on edges
+  for (const auto& [id, _] : g.nodes) node_ids.push_back(id);
   std::map<std::string, const EdgeDecl*> into;  // "node.port" of an input → its edge
   std::vector<const EdgeDecl*> trigger_edges;
   // Inputs (and nodes, when the port itself is unknown) whose edge was rejected: they look
@@ -63,11 +65,11 @@ Diagnostics validate_graph(GraphSpec& g, const Registry& registry) {
     auto fs = specs.find(e.from.node), ts = specs.find(e.to.node);
     bool ok = true;
     if (!g.nodes.contains(e.from.node)) {
-      errors.push_back({e.file, e.pointer + "/0", "no node \"" + e.from.node + "\"" + did_you_mean(e.from.node, [&] { std::vector<std::string> v; for (auto& [k, _] : g.nodes) v.push_back(k); return v; }())});
+      errors.push_back({e.file, e.pointer + "/0", "no node \"" + e.from.node + "\"" + did_you_mean(e.from.node, node_ids)});
       ok = false;
     }
     if (!g.nodes.contains(e.to.node)) {
-      errors.push_back({e.file, e.pointer + "/1", "no node \"" + e.to.node + "\"" + did_you_mean(e.to.node, [&] { std::vector<std::string> v; for (auto& [k, _] : g.nodes) v.push_back(k); return v; }())});
+      errors.push_back({e.file, e.pointer + "/1", "no node \"" + e.to.node + "\"" + did_you_mean(e.to.node, node_ids)});
       ok = false;
     }
     if (!ok || fs == specs.end() || ts == specs.end()) {
