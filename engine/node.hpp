@@ -128,6 +128,10 @@ class Node {
   // One wave. Throw to report a failure (a cognizant failure): the runtime marks the node `error`,
   // emits node.error and its dependents skip the wave.
   virtual void process(Context& ctx) = 0;
+  // Actuators: no fresh command arrived on a deadline input in time, or an emergency stop
+  // (`reason` is the input name or "estop"). Hold or stop the device. Never runs concurrently
+  // with process() of the same node.
+  virtual void safe_action(std::string_view reason) { (void)reason; }
   // Sources: seconds between frames; 0 = as fast as the graph takes them (file sources).
   virtual double period() const { return 0; }
 

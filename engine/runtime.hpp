@@ -6,6 +6,7 @@
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "engine/graph.hpp"
 #include "engine/registry.hpp"
 #include "engine/stats.hpp"
+#include "engine/transaction.hpp"
 
 namespace fovea {
 
@@ -25,6 +27,9 @@ struct RunOptions {
   int live_queue = 1;          // frames a live source may hold while the graph is busy
   Clock* clock = nullptr;      // null: steady clock (threaded) or a virtual clock (deterministic)
   uint64_t epoch = 1;
+  // Keep running when every source has ended (fovea serve: a later transaction may add one);
+  // run() then returns only after stop().
+  bool keep_alive = false;
 };
 
 class Runtime {
@@ -46,7 +51,37 @@ class Runtime {
   EventBus& bus();
   Clock& clock();
   std::vector<NodeStats> stats() const;
-  const GraphSpec& graph() const;
+  void reset_stats();
+  // The graph of the current epoch (a copy: a commit may replace it at any time).
+  GraphSpec graph() const;
+  json graph_json() const;  // GraphSpec::to_json of the current graph
+  uint64_t epoch() const;
+
+  // ---- changing the running graph (DESIGN §6) ----
+  // Thread-safe; transactions are serialised. Validates, prepares new nodes on the calling
+  // thread while the graph keeps running, then commits between two waves. Callable before
+  // run()/start() too (commits at once). Inside an on_boundary hook it commits inline.
+  TxResult transact(const std::vector<Edit>& edits, const TxOptions& options = {});
+  // Node spec, parameters, lifecycle state and stats; nullopt when there is no such node.
+  std::optional<json> describe(const std::string& node) const;
+  // A parameter's current value; nullopt when the node or the parameter does not exist.
+  std::optional<json> param(const std::string& node, const std::string& name) const;
+
+  // ---- flow control ----
+  void pause();           // no new waves start; waves in flight finish
+  void resume();
+  void step(int waves);   // while paused: let this many more waves start
+  bool paused() const;
+  // Emergency stop: every node with a command deadline takes its safe action at once, an
+  // `engine.estop` event is published, and those nodes stay stopped (their commands are
+  // withheld) until release_estop().
+  void estop(const std::string& reason = "estop");
+  void release_estop();
+  bool estopped() const;
+
+  // Deterministic mode: called by the driver between two waves (nothing in flight) with the
+  // number of waves completed so far; transact() inside it commits at once. Rewire scripts.
+  void on_boundary(std::function<void(int64_t waves_completed)> fn);
   // Total frames dropped by live sources.
   int64_t drops() const;
   int64_t waves_completed() const;

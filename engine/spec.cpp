@@ -57,6 +57,10 @@ json NodeSpec::to_json() const {
       if (in) {
         e["mode"] = fovea::to_string(p.mode);
         e["optional"] = p.optional;
+        if (p.deadline > 0) {
+          e["deadline"] = p.deadline;
+          e["safe_action"] = p.safe_action;
+        }
       }
       a.push_back(e);
     }
@@ -75,6 +79,7 @@ json NodeSpec::to_json() const {
   }
   j["events"] = json::array();
   for (const auto& e : events) j["events"].push_back({{"name", e.name}, {"fields", e.fields}, {"doc", e.doc}});
+  if (!resources.empty()) j["resources"] = resources;
   return j;
 }
 
@@ -88,6 +93,25 @@ void SpecBuilder::check_index(int index, size_t expected, const std::string& nam
     throw std::logic_error(spec_.type + ": port '" + name + "' has handle index " + std::to_string(index) +
                            " but is declared at position " + std::to_string(expected) +
                            "; declare ports in the order of their handle indexes");
+}
+
+bool NodeSpec::has_deadlines() const {
+  for (const auto& p : inputs)
+    if (p.deadline > 0) return true;
+  return false;
+}
+
+SpecBuilder& SpecBuilder::deadline(double seconds, std::string safe_action) {
+  if (spec_.inputs.empty()) throw std::logic_error(spec_.type + ": deadline() before any input");
+  if (!(seconds > 0)) throw std::logic_error(spec_.type + ": a command deadline must be positive");
+  spec_.inputs.back().deadline = seconds;
+  spec_.inputs.back().safe_action = std::move(safe_action);
+  return *this;
+}
+
+SpecBuilder& SpecBuilder::resource(std::string name) {
+  spec_.resources.push_back(std::move(name));
+  return *this;
 }
 
 SpecBuilder& SpecBuilder::param(ParamSpec p) {

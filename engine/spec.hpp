@@ -30,6 +30,12 @@ struct PortSpec {
   // reads nullptr). A node runs in a wave when every required trigger input holds a packet and at
   // least one trigger input does. Sinks declare all their inputs optional.
   bool optional = false;
+  // Inputs only: a command deadline (s, 0 = none). When no fresh packet arrives on this input for
+  // that long while the node is active, the runtime calls Node::safe_action and emits
+  // `command.timeout` (DESIGN §6, actuator safety). `safe_action` names what the node then does
+  // ("hold", "stop") for docs and describe.
+  double deadline = 0;
+  std::string safe_action;
 };
 
 struct ParamSpec {
@@ -56,6 +62,10 @@ struct NodeSpec {
   std::vector<PortSpec> inputs, outputs;
   std::vector<ParamSpec> params;
   std::vector<EventSpec> events;
+  // Exclusive resources the node claims (a device, the PTU): two nodes of one graph may not claim
+  // the same one. `${name}` expands to the value of parameter `name`, e.g. "serial:${device}".
+  std::vector<std::string> resources;
+  bool has_deadlines() const;
 
   const PortSpec* input(std::string_view name) const;
   const PortSpec* output(std::string_view name) const;
@@ -98,6 +108,9 @@ class SpecBuilder {
     spec_.source = k;
     return *this;
   }
+  // The input declared last gets a command deadline and names its safe action.
+  SpecBuilder& deadline(double seconds, std::string safe_action);
+  SpecBuilder& resource(std::string name);
   SpecBuilder& param(ParamSpec p);
   // Shorthands for the common parameter kinds.
   SpecBuilder& flag(std::string name, bool def, std::string doc, bool dynamic = false);

@@ -29,6 +29,7 @@ endfunction()
 fovea_test_suite(fovea_engine_tests engine)
 fovea_test_suite(fovea_operator_tests operators)
 fovea_test_suite(fovea_cli_tests cli)
+fovea_test_suite(fovea_control_tests control)
 
 # Whole-program checks: CLI, golden cases, schema, packaging (each file owns its tests).
 include(${CMAKE_CURRENT_SOURCE_DIR}/checks.cmake OPTIONAL)

@@ -48,5 +48,8 @@ void add_ops(CLI::App& app, GlobalOptions& g);
 void add_schema(CLI::App& app, GlobalOptions& g);
 void add_dot(CLI::App& app, GlobalOptions& g);
 void add_test(CLI::App& app, GlobalOptions& g);
+void add_serve(CLI::App& app, GlobalOptions& g);
+void add_ctl(CLI::App& app, GlobalOptions& g);
+void add_sim(CLI::App& app, GlobalOptions& g);
 
 }  // namespace fovea::cli

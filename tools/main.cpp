@@ -23,6 +23,9 @@ int main(int argc, char** argv) {
   add_schema(app, g);
   add_dot(app, g);
   add_test(app, g);
+  add_serve(app, g);
+  add_ctl(app, g);
+  add_sim(app, g);
   app.parse_complete_callback([&] { spdlog::set_level(spdlog::level::from_str(g.log_level)); });
   try {
     app.parse(argc, argv);
