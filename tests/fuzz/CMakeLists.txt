@@ -20,3 +20,4 @@ function(fovea_fuzz_target name)
 endfunction()
 
 fovea_fuzz_target(fuzz_graph_loader)
+fovea_fuzz_target(fuzz_control_request)
