@@ -12,12 +12,16 @@ double steady_seconds() {
 
 SteadyClock::SteadyClock() : origin_(steady_seconds()) {}
 double SteadyClock::now() const { return steady_seconds() - origin_; }
-bool SteadyClock::sleep_until(double t) {
+bool SteadyClock::sleep_until(double t, const std::atomic<bool>& cancel) {
   std::unique_lock lock(mu_);
   auto deadline = std::chrono::steady_clock::time_point(
       std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(t + origin_)));
-  cv_.wait_until(lock, deadline, [&] { return interrupted_; });
-  return !interrupted_;
+  cv_.wait_until(lock, deadline, [&] { return interrupted_ || cancel.load(); });
+  return !interrupted_ && !cancel.load();
+}
+void SteadyClock::wake() {
+  { std::lock_guard lock(mu_); }
+  cv_.notify_all();
 }
 void SteadyClock::interrupt() {
   {
@@ -31,13 +35,18 @@ double ManualClock::now() const {
   std::lock_guard lock(mu_);
   return now_;
 }
-bool ManualClock::sleep_until(double t) {
+bool ManualClock::sleep_until(double t, const std::atomic<bool>& cancel) {
   std::unique_lock lock(mu_);
   auto it = deadlines_.insert(t);
   cv_.notify_all();
-  cv_.wait(lock, [&] { return now_ >= t || interrupted_; });
+  cv_.wait(lock, [&] { return now_ >= t || interrupted_ || cancel.load(); });
   deadlines_.erase(it);
-  return !interrupted_;
+  cv_.notify_all();  // wait_for_sleepers counts this thread no more
+  return !interrupted_ && !cancel.load();
+}
+void ManualClock::wake() {
+  { std::lock_guard lock(mu_); }
+  cv_.notify_all();
 }
 void ManualClock::interrupt() {
   {

@@ -32,6 +32,30 @@ void check_params(NodeDecl& n, const NodeSpec& spec, Diagnostics& errors) {
   n.params = complete_params(spec, n.params, origin, n.file, n.pointer, errors);
 }
 
+// Exclusive resources (a device, the PTU): "${param}" in a spec's resource names expands to that
+// parameter's value; two nodes of one graph may not hold the same resource.
+void check_resources(const GraphSpec& g, const std::map<std::string, const NodeSpec*>& specs, Diagnostics& errors) {
+  std::map<std::string, std::string> holder;
+  for (const auto& [id, spec] : specs) {
+    const NodeDecl& n = g.nodes.at(id);
+    for (std::string name : spec->resources) {
+      for (size_t at = name.find("${"); at != std::string::npos; at = name.find("${", at)) {
+        size_t end = name.find('}', at);
+        if (end == std::string::npos) break;
+        std::string key = name.substr(at + 2, end - at - 2);
+        const json v = n.params.value(key, json());
+        std::string text = v.is_string() ? v.get<std::string>() : v.dump();
+        name.replace(at, end - at + 1, text);
+        at += text.size();
+      }
+      auto [it, fresh] = holder.emplace(name, id);
+      if (!fresh)
+        errors.push_back({n.file, n.pointer, "resource \"" + name + "\" is claimed by nodes " + it->second + " and " + id +
+                                                 "; a device can have one node"});
+    }
+  }
+}
+
 }  // namespace
 
 Diagnostics validate_graph(GraphSpec& g, const Registry& registry) {
@@ -191,6 +215,7 @@ Diagnostics validate_graph(GraphSpec& g, const Registry& registry) {
         break;
       }
     }
+  check_resources(g, specs, errors);
   return errors;
 }
 

@@ -77,6 +77,8 @@ class Packet {
   }
 
   explicit operator bool() const { return body_ != nullptr; }
+  // Tells two packets apart without looking at values (command deadlines: is this one fresh?).
+  const void* identity() const { return body_.get(); }
   const WaveMeta& meta() const { return *body_->meta; }
   const MetaPtr& meta_ptr() const { return body_->meta; }
   const PortType& type() const { return *body_->type; }

@@ -58,6 +58,8 @@ class Runtime {
   uint64_t epoch() const;
 
   // ---- changing the running graph (DESIGN §6) ----
+  // A commit waits for the waves in flight, so never call transact() (or anything that waits for
+  // a commit) from a node's process(), an event handler or on_wave: queue the work instead.
   // Thread-safe; transactions are serialised. Validates, prepares new nodes on the calling
   // thread while the graph keeps running, then commits between two waves. Callable before
   // run()/start() too (commits at once). Inside an on_boundary hook it commits inline.

@@ -95,13 +95,13 @@ class SpecBuilder {
   template <class T>
   SpecBuilder& input(In<T> h, std::string name, InputMode mode, std::string doc, bool optional = false) {
     check_index(h.index, spec_.inputs.size(), name);
-    spec_.inputs.push_back({std::move(name), PortTraits<T>::type().name, mode, std::move(doc), optional});
+    spec_.inputs.push_back({std::move(name), PortTraits<T>::type().name, mode, std::move(doc), optional, 0, {}});
     return *this;
   }
   template <class T>
   SpecBuilder& output(Out<T> h, std::string name, std::string doc) {
     check_index(h.index, spec_.outputs.size(), name);
-    spec_.outputs.push_back({std::move(name), PortTraits<T>::type().name, InputMode::trigger, std::move(doc), false});
+    spec_.outputs.push_back({std::move(name), PortTraits<T>::type().name, InputMode::trigger, std::move(doc), false, 0, {}});
     return *this;
   }
   SpecBuilder& source(SourceKind k) {

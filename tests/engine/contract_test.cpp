@@ -29,7 +29,7 @@ TEST(Registry, RejectsDuplicateTypesAndUnknownPortTypes) {
   register_test_nodes(r);
   EXPECT_THROW(register_test_nodes(r), std::logic_error);
   NodeSpec bad = SpecBuilder("x.bad");
-  bad.inputs.push_back({"in", "no_such_type", InputMode::trigger, "", false});
+  bad.inputs.push_back({"in", "no_such_type", InputMode::trigger, "", false, 0, {}});
   EXPECT_THROW(r.add(bad, [] { return std::unique_ptr<Node>(); }), std::logic_error);
   EXPECT_THROW(r.create("x.none"), std::out_of_range);
 }

@@ -169,9 +169,119 @@ class Collect final : public Node {
   std::string name_;
 };
 
+// The generation-stamp oracle of DESIGN §6: appends [id, generation] to the packet's trail, where
+// the generation is the node's configuration (its parameters), so a sink can check that every
+// node that touched a packet ran under the configuration of the packet's epoch.
+class Stamp final : public Node {
+ public:
+  static constexpr In<JsonValue> kIn{0};
+  static constexpr Out<JsonValue> kOut{0};
+  static NodeSpec spec() {
+    return SpecBuilder("test.stamp", "Appends [id, generation] to the packet's trail.")
+        .input(kIn, "in", InputMode::trigger, "json from test.counter or another test.stamp")
+        .output(kOut, "out", "the input with this node's stamp appended to \"trail\"")
+        .text("tag", "", "any text; dynamic (update keeps the instance)", true)
+        .integer("k", 0, {}, {}, "any number; not dynamic (a change replaces the instance)");
+  }
+  static std::string generation(const json& params) { return params.value("tag", "") + "/" + std::to_string(params.value("k", 0)); }
+  void configure(const Params& p) override { gen_ = generation(p.all()); }
+  void update(const Params& p) override { gen_ = generation(p.all()); }
+  void process(Context& ctx) override {
+    json v = ctx.in(kIn)->value;
+    v["trail"].push_back(json::array({id(), gen_}));
+    ctx.out(kOut, JsonValue{std::move(v)});
+  }
+
+ private:
+  std::string gen_;
+};
+
+// configure() waits for a pass of the TestGate named by `latch` (prepare off the hot path).
+class Latch final : public Node {
+ public:
+  static constexpr In<AnyPacket> kIn{0};
+  static constexpr Out<AnyPacket> kOut{0};
+  static NodeSpec spec() {
+    return SpecBuilder("test.latch", "Forwards; configure() waits for a TestGate pass.")
+        .input(kIn, "in", InputMode::trigger, "anything")
+        .output(kOut, "out", "the same packet")
+        .text("latch", "latch", "TestGate name configure() waits on")
+        .number("timeout", 60, 0, {}, "seconds before configure fails");
+  }
+  void configure(const Params& p) override {
+    if (!TestGate::get(p.get<std::string>("latch")).pass(p.get<double>("timeout")))
+      throw ConfigError("test.latch: latch timed out");
+  }
+  void process(Context& ctx) override { ctx.forward(kOut.index, ctx.packet(kIn.index)); }
+};
+
+// configure() throws when `fail` is set; activate() throws when `fail_activate` is set.
+class ConfigFail final : public Node {
+ public:
+  static constexpr In<AnyPacket> kIn{0};
+  static constexpr Out<AnyPacket> kOut{0};
+  static NodeSpec spec() {
+    return SpecBuilder("test.configfail", "Forwards; fails to configure or activate on request.")
+        .input(kIn, "in", InputMode::trigger, "anything")
+        .output(kOut, "out", "the same packet")
+        .flag("fail", true, "configure() throws")
+        .flag("fail_activate", false, "activate() throws");
+  }
+  void configure(const Params& p) override {
+    if (p.get<bool>("fail")) throw ConfigError("cannot open the model file (test)");
+    fail_activate_ = p.get<bool>("fail_activate");
+  }
+  void activate() override {
+    if (fail_activate_) throw std::runtime_error("device busy (test)");
+  }
+  void process(Context& ctx) override { ctx.forward(kOut.index, ctx.packet(kIn.index)); }
+
+ private:
+  bool fail_activate_ = false;
+};
+
+// An actuator with a command deadline of 0.25 s and "stop" as its safe action; logs what happens.
+class Actuator final : public Node {
+ public:
+  static constexpr In<JsonValue> kCmd{0};
+  static NodeSpec spec() {
+    return SpecBuilder("test.actuator", "Logs commands and safe actions (command deadline 0.25 s).")
+        .input(kCmd, "cmd", InputMode::trigger, "json command", true)
+        .deadline(0.25, "stop")
+        .resource("actuator:${device}")
+        .text("device", "a", "resource name (two actuators may not share one)");
+  }
+  void process(Context& ctx) override {
+    const JsonValue* c = ctx.in(kCmd);
+    ActuatorLog::get().add(id() + (c ? " cmd " + c->value.value("n", json()).dump() : " none"));
+  }
+  void safe_action(std::string_view reason) override { ActuatorLog::get().add(id() + " safe " + std::string(reason)); }
+};
+
 }  // namespace
 
+ActuatorLog& ActuatorLog::get() {
+  static ActuatorLog l;
+  return l;
+}
+void ActuatorLog::add(std::string line) {
+  std::lock_guard lock(mu_);
+  lines_.push_back(std::move(line));
+}
+std::vector<std::string> ActuatorLog::lines() {
+  std::lock_guard lock(mu_);
+  return lines_;
+}
+void ActuatorLog::reset() {
+  std::lock_guard lock(mu_);
+  lines_.clear();
+}
+
 void register_test_nodes(Registry& r) {
+  r.add<Stamp>();
+  r.add<Latch>();
+  r.add<ConfigFail>();
+  r.add<Actuator>();
   r.add<Counter>();
   r.add<Live>();
   r.add<Pass>();

@@ -11,6 +11,10 @@
 //   test.meet     in → out after meeting its partner inside process() (proves parallelism)
 //   test.fail     in → out, throws on every `every`-th call
 //   test.collect  sink; keeps every packet under its `name` in the Collector
+//   test.stamp    json in → out with [id, generation] appended to "trail" (torn-frame oracle)
+//   test.latch    forwards; configure() waits for a pass of the TestGate `latch`
+//   test.configfail forwards; configure() throws (fail) or activate() throws (fail_activate)
+//   test.actuator sink with a 0.25 s command deadline; logs commands and safe actions
 
 #include <condition_variable>
 #include <map>
@@ -73,6 +77,19 @@ class Collector {
   std::mutex mu_;
   std::condition_variable cv_;
   std::map<std::string, std::vector<Packet>> seen_;
+};
+
+// What test.actuator nodes did, in order ("<id> cmd <n>", "<id> none", "<id> safe <reason>").
+class ActuatorLog {
+ public:
+  static ActuatorLog& get();
+  void add(std::string line);
+  std::vector<std::string> lines();
+  void reset();
+
+ private:
+  std::mutex mu_;
+  std::vector<std::string> lines_;
 };
 
 }  // namespace fovea::testing
