@@ -130,9 +130,9 @@ struct Applier {
       fs::path file = fs::path(e.path).is_absolute() ? fs::path(e.path) : opt.base_dir / e.path;
       if (!opt.allowed_roots.empty() && !path_inside(file, opt.allowed_roots))
         return fail("forbidden", "/path", "\"" + e.path + "\" is outside the allowed directories");
-      r = load_graph_file(file);
+      r = load_graph_file(file, LoadOptions{out.graph.args, {}});
     } else {
-      r = load_graph_text(e.graph.dump(), "<request>", opt.base_dir);
+      r = load_graph_text(e.graph.dump(), "<request>", opt.base_dir, LoadOptions{out.graph.args, {}});
     }
     if (!r.ok()) {
       for (auto& d : r.errors) {
@@ -152,9 +152,13 @@ struct Applier {
           return fail("forbidden", "/path", "included file \"" + n.file + "\" is outside the allowed directories");
     // Lifecycle requests for nodes the new graph keeps stay; the rest go with their nodes.
     std::erase_if(out.lifecycle, [&](const auto& kv) { return !r.graph.nodes.contains(kv.first); });
+    // The running graph keeps its file (relative paths of later requests resolve against the
+    // served graph's directory, DESIGN §8) and its placeholder values.
     std::string file = out.graph.file;
+    auto args = out.graph.args;
     out.graph = std::move(r.graph);
-    if (out.graph.file.empty()) out.graph.file = file;
+    out.graph.file = file;
+    out.graph.args = std::move(args);
     return true;
   }
 

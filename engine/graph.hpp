@@ -42,6 +42,9 @@ struct GraphSpec {
   std::string file;                          // top-level file ("" for inline graphs)
   std::map<std::string, NodeDecl> nodes;     // by id
   std::vector<EdgeDecl> edges;
+  // Placeholder values the graph was loaded with (--arg, a golden case's ${out}): graphs applied
+  // to it later by a transaction are loaded with the same values.
+  std::map<std::string, json> args;
   json to_json() const;                      // canonical form (graph.get, fovea test diffs)
 };
 

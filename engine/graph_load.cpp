@@ -262,6 +262,7 @@ LoadResult load_graph_text(std::string_view text, const std::string& file_name, 
   std::error_code ec;
   if (!file_name.empty()) l.stack.push_back(fs::weakly_canonical(base_dir / fs::path(file_name).filename(), ec).string());
   r.graph.file = file_name;
+  r.graph.args = options.args;
   if (l.load_text(text, file_name, base_dir, r.graph, options.args)) l.apply_sets(r.graph);
   return r;
 }
@@ -271,6 +272,7 @@ LoadResult load_graph_file(const fs::path& file, const LoadOptions& options) {
   Loader l{options, r.errors, {}};
   std::string text;
   r.graph.file = file.string();
+  r.graph.args = options.args;
   if (!l.read_file(file, text)) {
     r.errors.push_back({file.string(), "", "cannot read graph file (" + std::string(fs::exists(file) ? "permission denied or not a file" : "no such file") + ")"});
     return r;

@@ -3,6 +3,8 @@
 //   {"args": {...}, "number_tolerance": 1e-6, "pixel_tolerance": 0, "max_frames": 0, "threads": 0}
 // The graph runs deterministically with ${out} set to a fresh folder; everything written there
 // is compared with expected/ (tools/golden.hpp). --update rewrites expected/ from the outputs.
+// A case may hold a rewire script, `rewire.jsonl`: control requests keyed to wave numbers, run
+// between two waves (tools/rewire_script.hpp); their replies go to ${out}/replies.jsonl.
 #include <unistd.h>
 
 #include <fstream>
@@ -11,6 +13,7 @@
 #include "engine/runtime.hpp"
 #include "tools/cli.hpp"
 #include "tools/golden.hpp"
+#include "tools/rewire_script.hpp"
 
 namespace fovea::cli {
 
@@ -87,6 +90,16 @@ bool run_case(const fs::path& dir, const TestArgs& a, const Registry& registry) 
     print_diagnostics(r.errors);
     return false;
   }
+  std::optional<RewireScript> script;
+  if (fs::exists(dir / "rewire.jsonl")) {
+    Diagnostics errs;
+    script = RewireScript::load(dir / "rewire.jsonl", errs);
+    if (!script) {
+      std::cout << "FAIL " << name << ": rewire.jsonl is not a valid script\n";
+      print_diagnostics(errs);
+      return false;
+    }
+  }
   RunOptions opt;
   opt.deterministic = true;
   opt.threads = a.threads ? a.threads : cfg.value("threads", 0);
@@ -97,7 +110,13 @@ bool run_case(const fs::path& dir, const TestArgs& a, const Registry& registry) 
     rt.bus().subscribe({"node.error"}, {}, [&](const Event& e) {
       if (++errors <= 5) std::cout << "  node.error " << e.node << " wave " << e.seq << ": " << e.payload.value("message", "") << "\n";
     });
+    std::unique_ptr<RewireRunner> rewire;
+    if (script) rewire = std::make_unique<RewireRunner>(*script, rt, registry, dir, out / "replies.jsonl");
     rt.run();
+    if (rewire && !rewire->finish()) {
+      std::cout << "FAIL " << name << ": " << rewire->problem() << "\n";
+      return false;
+    }
   } catch (const std::exception& e) {
     std::cout << "FAIL " << name << ": " << e.what() << "\n";
     return false;
