@@ -7,12 +7,21 @@
 
 #include <benchmark/benchmark.h>
 
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "engine/graph.hpp"
+#include "engine/node.hpp"
 #include "engine/runtime.hpp"
 
 namespace fovea::bench {
@@ -50,6 +59,19 @@ inline void validate_or_throw(GraphSpec& g, const Registry& registry) {
   throw std::logic_error(what);
 }
 
+// An edge of graph-file JSON, ["from.port", "to.port"] (a braced pair would become an object).
+inline json edge(const std::string& from, const std::string& to) { return json::array({from, to}); }
+
+// A graph given as graph-file JSON, loaded and validated (throws naming every problem).
+inline GraphSpec graph_or_throw(const json& graph_json, const Registry& registry) {
+  LoadResult r = load_graph_text(graph_json.dump(), "bench.json", std::filesystem::temp_directory_path());
+  if (r.ok()) r.errors = validate_graph(r.graph, registry);
+  if (r.ok()) return r.graph;
+  std::string what = "benchmark graph does not load:";
+  for (const auto& d : r.errors) what += "\n  " + format(d);
+  throw std::logic_error(what);
+}
+
 // One iteration = one Runtime::run() of `options.max_frames` waves. A Runtime runs once, so each
 // iteration builds a new one; building (node configure, arena) and tearing down are not timed.
 // Returns false, having marked the benchmark failed, when a run completed the wrong number of waves.
@@ -78,6 +100,77 @@ inline bool run_graph_iterations(benchmark::State& state, const Registry& regist
 inline benchmark::Counter per_unit(double units) {
   return benchmark::Counter(units, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
+
+// The q-quantile (0..1) of `samples` by nearest rank; NaN when there are none.
+inline double quantile(std::vector<double> samples, double q) {
+  if (samples.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(samples.begin(), samples.end());
+  auto rank = static_cast<size_t>(std::ceil(q * static_cast<double>(samples.size())));
+  return samples[std::clamp<size_t>(rank, 1, samples.size()) - 1];
+}
+
+// ---- 640×480 camera frames held in memory (bench_rewire, bench_control) ----
+
+// The 71 frames of MOT15 TUD-Campus (640×480, 25 Hz, ../shared/data, see its README), decoded
+// once. FOVEA_SHARED_DATA names another data folder. Without the file: synthetic 640×480 scenes
+// (gradient, shapes, noise), so the benchmarks still run; `real` says which.
+struct CameraFrames {
+  std::vector<cv::Mat> frames;
+  bool real = false;
+};
+
+inline const CameraFrames& camera_frames() {
+  static const CameraFrames all = [] {
+    CameraFrames out;
+    std::filesystem::path dir;
+    if (const char* env = std::getenv("FOVEA_SHARED_DATA")) dir = env;
+#ifdef FOVEA_SHARED_DATA_DIR
+    else dir = FOVEA_SHARED_DATA_DIR;
+#endif
+    cv::VideoCapture video;
+    if (!dir.empty() && std::filesystem::exists(dir / "mot15/TUD-Campus/TUD-Campus.mp4"))
+      video.open((dir / "mot15/TUD-Campus/TUD-Campus.mp4").string());
+    for (cv::Mat f; video.isOpened() && video.read(f);)
+      if (f.cols == 640 && f.rows == 480 && f.type() == CV_8UC3) out.frames.push_back(f.clone());
+    out.real = !out.frames.empty();
+    cv::RNG rng(20240917);
+    while (out.frames.empty() || (!out.real && out.frames.size() < 8)) {
+      cv::Mat frame(480, 640, CV_8UC3);
+      for (int y = 0; y < frame.rows; ++y) frame.row(y).setTo(cv::Scalar(40 + y / 12, 50 + y / 16, 60 + y / 10));
+      for (int s = 0; s < 12; ++s)
+        cv::circle(frame, {rng.uniform(0, 640), rng.uniform(0, 480)}, rng.uniform(10, 60),
+                   cv::Scalar(rng.uniform(0, 256), rng.uniform(0, 256), rng.uniform(0, 256)), cv::FILLED);
+      cv::Mat noise(frame.size(), CV_8UC3);
+      rng.fill(noise, cv::RNG::UNIFORM, 0, 24);
+      frame += noise;
+      out.frames.push_back(frame);
+    }
+    return out;
+  }();
+  return all;
+}
+
+// bench.camera — a file source cycling over camera_frames() (shares them, copies nothing), at
+// full speed (period 0: the next frame as soon as a wave slot frees) or paced like a camera.
+class LoopingCamera final : public Node {
+ public:
+  static constexpr Out<cv::Mat> kImage{0};
+  static NodeSpec spec() {
+    return SpecBuilder("bench.camera", "Cycles over 640×480 BGR camera frames held in memory.")
+        .source(SourceKind::file)
+        .output(kImage, "image", "BGR8 frame")
+        .number("period", 0, 0, 10, "seconds between frames; 0: as fast as the graph takes them");
+  }
+  void configure(const Params& p) override { period_ = p.get<double>("period"); }
+  double period() const override { return period_; }
+  void process(Context& ctx) override {
+    const auto& frames = camera_frames().frames;
+    ctx.out(kImage, frames[static_cast<size_t>(ctx.wave().seq) % frames.size()]);
+  }
+
+ private:
+  double period_ = 0;
+};
 
 // main(): repetitions with medians, interleaved at random so that a burst of load on the shared
 // machine hits the engine and its baseline alike. Flags on the command line come later in argv,
