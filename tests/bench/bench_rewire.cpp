@@ -15,7 +15,12 @@
 // Edits: 0 = set_param open.size 5 ↔ 7 (not dynamic: the node is replaced inside the commit),
 // 1 = apply of a whole graph, alternately with and without `grow` (a node added or removed,
 // edges rewired), 2 = both alternately. Target (issue 3): p50 and p99 ≤ one frame period + 1 ms.
-// commit_p50/p99_ms is the part until transact() returned; the rest is the first new wave.
+// Where the time goes, medians: commit_p50 (until transact() returned; it also joins retired
+// source threads and publishes graph.changed, so it may end after the first new packet),
+// captured_p50 (until the first wave of the new epoch was captured: validation, prepare, the
+// drain of the waves in flight, the swap), trip_p50 (that wave's capture to the sink; compare
+// BM_Stream latency_p50_ms) and dry_run_p50 (the same request as a dry run, untimed: parsing and
+// validation alone). Each repetition makes kSwitches switches (fixed, so p99 has enough samples).
 //
 // The sink checks that epochs never go backwards and that each switch's epoch arrives; a failure
 // marks the benchmark failed. Frames: bench_support.hpp camera_frames() (TUD-Campus when present;
@@ -42,6 +47,7 @@ namespace {
 constexpr int64_t kWarmup = 32;  // frames at the sink before measuring
 constexpr int64_t kBatch = 8;    // frames per BM_Stream iteration
 constexpr double kTimeout = 10;  // seconds to wait for the sink before failing
+constexpr int kSwitches = 300;   // per BM_Switch repetition, whatever --benchmark_min_time says
 
 // What the sink saw, for the benchmark thread. One per process: benchmarks run one at a time.
 class SinkRecord {
@@ -50,7 +56,7 @@ class SinkRecord {
     std::lock_guard lock(mu_);
     frames_ = 0;
     newest_ = 0;
-    first_at_ = 0;
+    first_ = {};
     regressions_ = 0;
     collect_ = false;
     latencies_.clear();
@@ -61,7 +67,7 @@ class SinkRecord {
       ++frames_;
       if (epoch > newest_) {
         newest_ = epoch;
-        first_at_ = now;
+        first_ = {stamp, now};
       } else if (epoch < newest_) {
         ++regressions_;
       }
@@ -73,11 +79,15 @@ class SinkRecord {
     std::unique_lock lock(mu_);
     return cv_.wait_for(lock, std::chrono::duration<double>(kTimeout), [&] { return frames_ >= n; });
   }
-  // Waits for the first packet of `epoch`; returns the engine-clock time it reached the sink, or -1.
-  double wait_epoch(uint64_t epoch) {
+  // The first packet of an epoch: its wave's capture stamp and when it reached the sink (engine clock).
+  struct First {
+    double stamp = -1, arrived = -1;
+  };
+  // Waits for the first packet of `epoch`; arrived < 0 when it did not come.
+  First wait_epoch(uint64_t epoch) {
     std::unique_lock lock(mu_);
-    if (!cv_.wait_for(lock, std::chrono::duration<double>(kTimeout), [&] { return newest_ >= epoch; })) return -1;
-    return newest_ == epoch ? first_at_ : -1;
+    if (!cv_.wait_for(lock, std::chrono::duration<double>(kTimeout), [&] { return newest_ >= epoch; })) return {};
+    return newest_ == epoch ? first_ : First{};
   }
   void collect(bool on) {
     std::lock_guard lock(mu_);
@@ -101,7 +111,7 @@ class SinkRecord {
   std::condition_variable cv_;
   int64_t frames_ = 0;
   uint64_t newest_ = 0;
-  double first_at_ = 0;
+  First first_;
   int64_t regressions_ = 0;
   bool collect_ = false;
   std::vector<double> latencies_;
@@ -233,7 +243,7 @@ void BM_Switch(benchmark::State& state) {
   Switches switches(static_cast<int>(state.range(0)));
   std::mt19937 rng(20261214);
   std::uniform_int_distribution<int> gap(1, 6);
-  std::vector<double> latency, commit;
+  std::vector<double> latency, commit, captured, trip, dry;
   const int64_t first_frame = g_sink.frames();
   const double start = rt->clock().now();
   for (auto _ : state) {
@@ -242,8 +252,14 @@ void BM_Switch(benchmark::State& state) {
       break;
     }
     const std::string request = switches.next();
-    const double t0 = rt->clock().now();
     Diagnostics errors;
+    // Untimed: the same request as a dry run, i.e. what parsing and validation cost alone.
+    const double d0 = rt->clock().now();
+    if (auto edits = parse_edits(json::parse(request), "/args/edits", errors))
+      rt->transact(*edits, TxOptions{.dry_run = true});
+    dry.push_back(rt->clock().now() - d0);
+
+    const double t0 = rt->clock().now();
     auto edits = parse_edits(json::parse(request), "/args/edits", errors);
     TxResult r = edits ? rt->transact(*edits) : TxResult{};
     const double committed = rt->clock().now();
@@ -251,14 +267,16 @@ void BM_Switch(benchmark::State& state) {
       state.SkipWithError(("transaction failed: " + r.message()).c_str());
       break;
     }
-    const double arrived = g_sink.wait_epoch(r.epoch);
-    if (arrived < 0) {
+    const SinkRecord::First first = g_sink.wait_epoch(r.epoch);
+    if (first.arrived < 0) {
       state.SkipWithError(("no packet of epoch " + std::to_string(r.epoch) + " reached the sink").c_str());
       break;
     }
-    latency.push_back(arrived - t0);
+    latency.push_back(first.arrived - t0);
     commit.push_back(committed - t0);
-    state.SetIterationTime(arrived - t0);
+    captured.push_back(first.stamp - t0);
+    trip.push_back(first.arrived - first.stamp);
+    state.SetIterationTime(first.arrived - t0);
   }
   const double elapsed = rt->clock().now() - start;
   const int64_t frames = g_sink.frames() - first_frame;
@@ -270,6 +288,9 @@ void BM_Switch(benchmark::State& state) {
   state.counters["max_ms"] = quantile(latency, 1.0) * 1e3;
   state.counters["commit_p50_ms"] = quantile(commit, 0.5) * 1e3;
   state.counters["commit_p99_ms"] = quantile(commit, 0.99) * 1e3;
+  state.counters["captured_p50_ms"] = quantile(captured, 0.5) * 1e3;
+  state.counters["trip_p50_ms"] = quantile(trip, 0.5) * 1e3;
+  state.counters["dry_run_p50_ms"] = quantile(dry, 0.5) * 1e3;
   state.counters["switches"] = static_cast<double>(latency.size());
   state.counters["fps"] = static_cast<double>(frames) / elapsed;  // while switching
 }
@@ -281,6 +302,7 @@ BENCHMARK(BM_Switch)
     ->Args({1, 2})
     ->Args({2, 2})
     ->Args({2, 1})
+    ->Iterations(kSwitches)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
 
