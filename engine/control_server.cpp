@@ -165,8 +165,11 @@ void ControlServer::add_ops() {
   ops_["hello"] = [this](const Args& a, Session& s) {
     a.only({"token", "client"});
     (void)a.opt_string("client");
-    if (s.needs_token) {
-      auto token = a.opt_string("token");
+    auto token = a.opt_string("token");
+    // A session that needs the token gets it checked on every hello that carries one; a
+    // second hello without one keeps the session as it is.
+    if (s.needs_token && (token || !s.authenticated)) {
+      s.authenticated = false;
       if (!token) throw ControlError(Code::unauthorized, "this connection needs the token: hello with args.token", "/args/token");
       // Constant-time comparison: the reply time must not tell how much of a guess was right.
       const std::string& want = options_.token;

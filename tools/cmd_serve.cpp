@@ -83,9 +83,20 @@ std::string read_token(const std::string& file) {
 }
 
 int serve(const ServeArgs& a, const GlobalOptions& g) {
-  if (!a.tcp.empty() && a.token_file.empty()) {
-    std::cerr << "fovea serve: --tcp needs --token-file: TCP clients must say hello with the token\n";
-    return kUsage;
+  // Refuse a bad TCP set-up before the graph is loaded and configured.
+  control::ServerOptions so;
+  if (!a.tcp.empty()) {
+    if (a.token_file.empty()) {
+      std::cerr << "fovea serve: --tcp needs --token-file: TCP clients must say hello with the token\n";
+      return kUsage;
+    }
+    try {
+      (void)control::parse_tcp_endpoint(a.tcp);
+      so.token = read_token(a.token_file);
+    } catch (const std::exception& e) {
+      std::cerr << "fovea serve: " << e.what() << "\n";
+      return kUsage;
+    }
   }
   Registry registry = make_registry(g);
   LoadResult r = load_and_validate(a.graph, registry, a.graph_options.load_options());
@@ -104,7 +115,6 @@ int serve(const ServeArgs& a, const GlobalOptions& g) {
     std::cerr << a.graph << ": cannot configure " << e.what() << "\n";
     return kUsage;
   }
-  control::ServerOptions so;
   so.base_dir = std::filesystem::absolute(a.graph).parent_path();
   for (const auto& d : a.allow_dirs) so.allow_dirs.emplace_back(d);
   so.event_queue = a.event_queue;
@@ -116,7 +126,6 @@ int serve(const ServeArgs& a, const GlobalOptions& g) {
   std::unique_ptr<control::ControlServer> server;
   std::unique_ptr<control::ControlSocket> socket;
   try {
-    if (!a.token_file.empty()) so.token = read_token(a.token_file);
     server = std::make_unique<control::ControlServer>(*rt, registry, so);
     socket = std::make_unique<control::ControlSocket>(*server, sock_opt);
     unix_path = socket->listen_unix(a.socket);

@@ -306,6 +306,14 @@ TEST_F(ServeTest, TcpIsLoopbackOnlyAndNeedsTheToken) {
   EXPECT_EQ(error_code(c, "stats.get"), "unauthorized");
   ok(c, "hello", {{"token", "s3cret-token"}});
   EXPECT_EQ(ok(c, "graph.get")["graph"]["nodes"].size(), 4u);
+  ok(c, "hello");  // a second hello keeps the session
+  EXPECT_EQ(error_code(c, "hello", {{"token", "guess"}}), "unauthorized");  // a wrong one ends it
+  EXPECT_EQ(error_code(c, "graph.get"), "unauthorized");
+  // fovea ctl says hello with the token itself.
+  ProcessResult ctl = run_fovea({"ctl", "--tcp", server->tcp(), "--token-file", token.string(), "param.get", "gray", "to"},
+                                Streams::separate);
+  EXPECT_EQ(ctl.exit_code, 0) << ctl.err;
+  EXPECT_EQ(json::parse(ctl.out)["value"], "gray");
   // The Unix socket needs no token: its file mode already says who may connect.
   ControlClient local = ControlClient::connect_unix(server->unix_path());
   ok(local, "graph.get");
