@@ -14,7 +14,7 @@ fovea_benchmark(bench_threshold_morph)
 
 # Live rewiring and the control socket (issue 3). Their frames come from ../shared/data when it
 # is there (bench_support.hpp camera_frames(); FOVEA_SHARED_DATA overrides the folder).
-foreach(name bench_rewire)
+foreach(name bench_rewire bench_control)
   fovea_benchmark(${name})
   target_link_libraries(${name} PRIVATE opencv_videoio)
   target_compile_definitions(${name} PRIVATE FOVEA_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")

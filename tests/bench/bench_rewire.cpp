@@ -21,6 +21,8 @@
 // drain of the waves in flight, the swap), trip_p50 (that wave's capture to the sink; compare
 // BM_Stream latency_p50_ms) and dry_run_p50 (the same request as a dry run, untimed: parsing and
 // validation alone). Each repetition makes kSwitches switches (fixed, so p99 has enough samples).
+// via:1 sends the same request as the `tx` op over the control socket (ControlClient →
+// ControlSocket → ControlServer, in this process), as a client of `fovea serve` would.
 //
 // The sink checks that epochs never go backwards and that each switch's epoch arrives; a failure
 // marks the benchmark failed. Frames: bench_support.hpp camera_frames() (TUD-Campus when present;
@@ -35,6 +37,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/control_client.hpp"
 #include "engine/registry.hpp"
 #include "engine/runtime.hpp"
 #include "engine/transaction.hpp"
@@ -237,9 +240,26 @@ class Switches {
   int size_ = 5;
 };
 
-// Args: {edit (0 set_param, 1 apply, 2 both alternately), graph threads}
+// The running graph's control socket and one client connected to it.
+struct ControlPath {
+  ServedSocket served;
+  control::ControlClient client;
+  explicit ControlPath(Runtime& rt) : served(rt, rewire_registry()), client(control::ControlClient::connect_unix(served.path())) {}
+  // The `tx` op with these edits; the epoch after it, or 0 when it failed (`error` says why).
+  uint64_t tx(const std::string& edits, std::string& error) {
+    json reply = client.request("tx", {{"edits", json::parse(edits)}});
+    if (reply.value("ok", false)) return reply["result"].value("epoch", uint64_t{0});
+    error = reply.dump();
+    return 0;
+  }
+};
+
+// Args: {edit (0 set_param, 1 apply, 2 both alternately), graph threads, via (0: Runtime::transact
+// in process, 1: the `tx` op over the control socket)}
 void BM_Switch(benchmark::State& state) {
   auto rt = start_streaming(state, static_cast<int>(state.range(1)));
+  std::unique_ptr<ControlPath> control;
+  if (state.range(2) == 1) control = std::make_unique<ControlPath>(*rt);
   Switches switches(static_cast<int>(state.range(0)));
   std::mt19937 rng(20261214);
   std::uniform_int_distribution<int> gap(1, 6);
@@ -260,16 +280,24 @@ void BM_Switch(benchmark::State& state) {
     dry.push_back(rt->clock().now() - d0);
 
     const double t0 = rt->clock().now();
-    auto edits = parse_edits(json::parse(request), "/args/edits", errors);
-    TxResult r = edits ? rt->transact(*edits) : TxResult{};
+    uint64_t epoch = 0;
+    std::string failure;
+    if (control) {
+      epoch = control->tx(request, failure);
+    } else {
+      auto edits = parse_edits(json::parse(request), "/args/edits", errors);
+      TxResult r = edits ? rt->transact(*edits) : TxResult{};
+      if (r.ok) epoch = r.epoch;
+      else failure = r.message();
+    }
     const double committed = rt->clock().now();
-    if (!r.ok) {
-      state.SkipWithError(("transaction failed: " + r.message()).c_str());
+    if (epoch == 0) {
+      state.SkipWithError(("transaction failed: " + failure).c_str());
       break;
     }
-    const SinkRecord::First first = g_sink.wait_epoch(r.epoch);
+    const SinkRecord::First first = g_sink.wait_epoch(epoch);
     if (first.arrived < 0) {
-      state.SkipWithError(("no packet of epoch " + std::to_string(r.epoch) + " reached the sink").c_str());
+      state.SkipWithError(("no packet of epoch " + std::to_string(epoch) + " reached the sink").c_str());
       break;
     }
     latency.push_back(first.arrived - t0);
@@ -280,6 +308,7 @@ void BM_Switch(benchmark::State& state) {
   }
   const double elapsed = rt->clock().now() - start;
   const int64_t frames = g_sink.frames() - first_frame;
+  control.reset();
   stop(*rt);
   if (g_sink.regressions() != 0)
     state.SkipWithError((std::to_string(g_sink.regressions()) + " packets of an older epoch after a newer one").c_str());
@@ -297,11 +326,12 @@ void BM_Switch(benchmark::State& state) {
 
 BENCHMARK(BM_Stream)->ArgNames({"threads"})->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Switch)
-    ->ArgNames({"edit", "threads"})
-    ->Args({0, 2})
-    ->Args({1, 2})
-    ->Args({2, 2})
-    ->Args({2, 1})
+    ->ArgNames({"edit", "threads", "via"})
+    ->Args({0, 2, 0})
+    ->Args({1, 2, 0})
+    ->Args({2, 2, 0})
+    ->Args({2, 1, 0})
+    ->Args({2, 2, 1})
     ->Iterations(kSwitches)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);

@@ -18,8 +18,11 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include "engine/control_server.hpp"
+#include "engine/control_socket.hpp"
 #include "engine/graph.hpp"
 #include "engine/node.hpp"
 #include "engine/runtime.hpp"
@@ -170,6 +173,31 @@ class LoopingCamera final : public Node {
 
  private:
   double period_ = 0;
+};
+
+// A ControlServer on a running Runtime behind a private Unix socket (ControlSocket's default path,
+// a new 0700 directory), its poll loop on a thread of its own: as `fovea serve` runs them.
+class ServedSocket {
+ public:
+  ServedSocket(Runtime& runtime, const Registry& registry)
+      : server_(runtime, registry, {.base_dir = std::filesystem::temp_directory_path()}), socket_(server_) {
+    path_ = socket_.listen_unix();
+    loop_ = std::thread([this] { socket_.run(); });
+  }
+  ~ServedSocket() {
+    socket_.stop();
+    loop_.join();
+  }
+  ServedSocket(const ServedSocket&) = delete;
+  ServedSocket& operator=(const ServedSocket&) = delete;
+  control::ControlServer& server() { return server_; }
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  control::ControlServer server_;
+  control::ControlSocket socket_;
+  std::filesystem::path path_;
+  std::thread loop_;
 };
 
 // main(): repetitions with medians, interleaved at random so that a burst of load on the shared
