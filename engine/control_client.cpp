@@ -2,9 +2,9 @@
 
 #include <netdb.h>
 #include <poll.h>
+#include <unistd.h>
 #include <sys/socket.h>
 #include <sys/un.h>
-#include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
@@ -12,7 +12,6 @@
 #include <map>
 #include <stdexcept>
 #include <utility>
-
 
 namespace fovea::control {
 

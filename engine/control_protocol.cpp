@@ -10,8 +10,8 @@ namespace fovea::control {
 
 namespace {
 
-constexpr std::array<const char*, 10> kCodeNames = {"parse_error", "bad_request", "unknown_op",    "not_found",
-                                                    "invalid_graph", "conflict",  "forbidden",     "too_large",
+constexpr std::array<const char*, 10> kCodeNames = {"parse_error",   "bad_request", "unknown_op", "not_found",
+                                                    "invalid_graph", "conflict",    "forbidden",  "too_large",
                                                     "unauthorized",  "internal"};
 
 // nlohmann parses iteratively, but copying, comparing and dumping a value recurse: a request line
@@ -57,8 +57,8 @@ ParseResult parse_request(std::string_view line) {
     return r;
   };
   if (nesting_depth(line, kMaxDepth) > kMaxDepth)
-    return fail(Code::parse_error, "the request nests arrays and objects deeper than " + std::to_string(kMaxDepth) +
-                                       " levels");
+    return fail(Code::parse_error,
+                "the request nests arrays and objects deeper than " + std::to_string(kMaxDepth) + " levels");
   if (!json::accept(line)) {
     json ignored;
     std::vector<JsonError> errs;
@@ -115,9 +115,7 @@ ParseResult request_from_json(json j) {
   return r;
 }
 
-json ok_reply(const json& id, json result) {
-  return {{"id", id}, {"ok", true}, {"result", std::move(result)}};
-}
+json ok_reply(const json& id, json result) { return {{"id", id}, {"ok", true}, {"result", std::move(result)}}; }
 
 json error_reply(const json& id, Code code, const std::string& message, const std::string& path, const json& detail) {
   json err = {{"code", to_string(code)}, {"message", message}};
@@ -145,8 +143,8 @@ namespace {
 std::string arg_path(const char* key) { return std::string("/args/") + key; }
 
 [[noreturn]] void wrong_type(const char* key, const char* want, const json& got) {
-  throw ControlError(Code::bad_request, std::string("argument \"") + key + "\" must be " + want + ", not " +
-                                            type_name(got),
+  throw ControlError(Code::bad_request,
+                     std::string("argument \"") + key + "\" must be " + want + ", not " + type_name(got),
                      arg_path(key));
 }
 
@@ -161,7 +159,8 @@ bool Args::has(const char* key) const { return args_.contains(key) && !args_.at(
 std::string Args::string(const char* key) const {
   auto s = opt_string(key);
   if (!s) missing(key, "a string");
-  if (s->empty()) throw ControlError(Code::bad_request, std::string("argument \"") + key + "\" is empty", arg_path(key));
+  if (s->empty())
+    throw ControlError(Code::bad_request, std::string("argument \"") + key + "\" is empty", arg_path(key));
   return *s;
 }
 
@@ -187,8 +186,9 @@ int64_t Args::integer(const char* key, int64_t fallback, int64_t lo, int64_t hi)
     wrong_type(key, "an integer in range", v);
   int64_t n = v.get<int64_t>();
   if (n < lo || n > hi)
-    throw ControlError(Code::bad_request, std::string("argument \"") + key + "\" must lie in [" + std::to_string(lo) +
-                                              ", " + std::to_string(hi) + "], not " + std::to_string(n),
+    throw ControlError(Code::bad_request,
+                       std::string("argument \"") + key + "\" must lie in [" + std::to_string(lo) + ", " +
+                           std::to_string(hi) + "], not " + std::to_string(n),
                        arg_path(key));
   return n;
 }
@@ -223,8 +223,8 @@ std::vector<std::string> Args::strings(const char* key) const {
   if (!v.is_array()) wrong_type(key, "a string or an array of strings", v);
   for (size_t i = 0; i < v.size(); ++i) {
     if (!v[i].is_string())
-      throw ControlError(Code::bad_request, std::string("argument \"") + key + "\" must hold strings only, not " +
-                                                type_name(v[i]),
+      throw ControlError(Code::bad_request,
+                         std::string("argument \"") + key + "\" must hold strings only, not " + type_name(v[i]),
                          arg_path(key) + "/" + std::to_string(i));
     out.push_back(v[i].get<std::string>());
   }
@@ -239,7 +239,8 @@ void Args::only(std::initializer_list<const char*> known) const {
       std::string list;
       for (const char* k : known) list += (list.empty() ? "" : ", ") + std::string(k);
       throw ControlError(Code::bad_request,
-                         "unknown argument \"" + key + "\"" + (list.empty() ? " (this op takes none)" : " (this op takes " + list + ")"),
+                         "unknown argument \"" + key + "\"" +
+                             (list.empty() ? " (this op takes none)" : " (this op takes " + list + ")"),
                          "/args/" + pointer_escape(key));
     }
   }

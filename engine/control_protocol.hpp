@@ -26,8 +26,18 @@ namespace fovea::control {
 inline constexpr int kProtocolVersion = 1;
 inline constexpr size_t kDefaultMaxRequest = size_t{1} << 20;  // 1 MiB per request line
 
-enum class Code { parse_error, bad_request, unknown_op, not_found, invalid_graph, conflict, forbidden,
-                  too_large, unauthorized, internal };
+enum class Code {
+  parse_error,
+  bad_request,
+  unknown_op,
+  not_found,
+  invalid_graph,
+  conflict,
+  forbidden,
+  too_large,
+  unauthorized,
+  internal
+};
 const char* to_string(Code c);
 // The code of a TxResult or other string form; `internal` for a name that is not a code.
 Code code_from_string(std::string_view s);
@@ -72,13 +82,13 @@ class Args {
  public:
   explicit Args(const json& args) : args_(args) {}
   bool has(const char* key) const;
-  std::string string(const char* key) const;                      // required, non-empty
+  std::string string(const char* key) const;  // required, non-empty
   std::optional<std::string> opt_string(const char* key) const;
-  bool flag(const char* key, bool fallback = false) const;        // optional bool
+  bool flag(const char* key, bool fallback = false) const;                           // optional bool
   int64_t integer(const char* key, int64_t fallback, int64_t lo, int64_t hi) const;  // optional
-  const json& value(const char* key) const;                       // required, any JSON
-  const json* object(const char* key) const;                      // optional object; null when absent
-  const json& array(const char* key) const;                       // required array
+  const json& value(const char* key) const;                                          // required, any JSON
+  const json* object(const char* key) const;  // optional object; null when absent
+  const json& array(const char* key) const;   // required array
   // A string or an array of strings; empty when absent.
   std::vector<std::string> strings(const char* key) const;
   // Rejects keys not in `known` (a typo like "dryrun" must not be silently ignored).

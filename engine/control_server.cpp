@@ -97,12 +97,14 @@ json ControlServer::dispatch(const Request& r, Session& s) {
       for (const auto& [name, fn] : ops_)
         if (name.rfind(group, 0) == 0) hint += (hint.empty() ? "" : ", ") + name;
     }
-    throw ControlError(Code::unknown_op,
-                       "unknown op \"" + r.op + "\"" + (hint.empty() ? " (hello lists the ops)" : " (did you mean " + hint + "?)"),
-                       "/op");
+    throw ControlError(
+        Code::unknown_op,
+        "unknown op \"" + r.op + "\"" + (hint.empty() ? " (hello lists the ops)" : " (did you mean " + hint + "?)"),
+        "/op");
   }
   if (s.needs_token && !s.authenticated && r.op != "hello")
-    throw ControlError(Code::unauthorized, "say hello with the token first: {\"op\": \"hello\", \"args\": {\"token\": ...}}");
+    throw ControlError(Code::unauthorized,
+                       "say hello with the token first: {\"op\": \"hello\", \"args\": {\"token\": ...}}");
   return op->second(Args(r.args), s);
 }
 
@@ -170,12 +172,14 @@ void ControlServer::add_ops() {
     // second hello without one keeps the session as it is.
     if (s.needs_token && (token || !s.authenticated)) {
       s.authenticated = false;
-      if (!token) throw ControlError(Code::unauthorized, "this connection needs the token: hello with args.token", "/args/token");
+      if (!token)
+        throw ControlError(Code::unauthorized, "this connection needs the token: hello with args.token", "/args/token");
       // Constant-time comparison: the reply time must not tell how much of a guess was right.
       const std::string& want = options_.token;
       unsigned diff = token->size() == want.size() ? 0u : 1u;
       for (size_t i = 0; i < token->size(); ++i)
-        diff |= static_cast<unsigned char>((*token)[i]) ^ static_cast<unsigned char>(want[i % std::max<size_t>(want.size(), 1)]);
+        diff |= static_cast<unsigned char>((*token)[i]) ^
+                static_cast<unsigned char>(want[i % std::max<size_t>(want.size(), 1)]);
       if (diff != 0 || want.empty()) throw ControlError(Code::unauthorized, "wrong token", "/args/token");
       s.authenticated = true;
     }
@@ -190,7 +194,8 @@ void ControlServer::add_ops() {
     auto type = a.opt_string("type");
     if (!type) return registry_.to_json();
     const NodeSpec* spec = registry_.find(*type);
-    if (!spec) throw ControlError(Code::not_found, "no node type \"" + *type + "\" (types.list lists them)", "/args/type");
+    if (!spec)
+      throw ControlError(Code::not_found, "no node type \"" + *type + "\" (types.list lists them)", "/args/type");
     return spec->to_json();
   };
   ops_["graph.get"] = [this](const Args& a, Session&) {
@@ -200,7 +205,8 @@ void ControlServer::add_ops() {
   ops_["graph.apply"] = [this](const Args& a, Session&) {
     a.only({"graph", "path", "dry_run"});
     if (a.has("graph") == a.has("path"))
-      throw ControlError(Code::bad_request, "graph.apply takes either \"graph\" (an inline graph) or \"path\" (a file)", "/args");
+      throw ControlError(Code::bad_request, "graph.apply takes either \"graph\" (an inline graph) or \"path\" (a file)",
+                         "/args");
     return transact_one(edit_from_args("apply", a.raw(), {"graph", "path"}), a, "/args");
   };
   ops_["tx"] = [this](const Args& a, Session&) {
@@ -256,12 +262,14 @@ void ControlServer::add_ops() {
     if (!param) {
       GraphSpec g = rt_.graph();
       auto n = g.nodes.find(node);
-      if (n == g.nodes.end()) throw ControlError(Code::not_found, "no node \"" + node + "\" in the running graph", "/args/node");
+      if (n == g.nodes.end())
+        throw ControlError(Code::not_found, "no node \"" + node + "\" in the running graph", "/args/node");
       return json{{"node", node}, {"params", n->second.params}};
     }
     auto v = rt_.param(node, *param);
     if (!v) {
-      if (!rt_.describe(node)) throw ControlError(Code::not_found, "no node \"" + node + "\" in the running graph", "/args/node");
+      if (!rt_.describe(node))
+        throw ControlError(Code::not_found, "no node \"" + node + "\" in the running graph", "/args/node");
       throw ControlError(Code::not_found, "node \"" + node + "\" has no parameter \"" + *param + "\"", "/args/param");
     }
     return json{{"node", node}, {"param", *param}, {"value", *v}};
@@ -282,7 +290,8 @@ void ControlServer::add_ops() {
     int id = static_cast<int>(a.integer("subscription", -1, 0, 1 << 30));
     auto it = std::find(s.subscriptions.begin(), s.subscriptions.end(), id);
     if (it == s.subscriptions.end())
-      throw ControlError(Code::not_found, "this connection has no subscription " + std::to_string(id), "/args/subscription");
+      throw ControlError(Code::not_found, "this connection has no subscription " + std::to_string(id),
+                         "/args/subscription");
     rt_.bus().unsubscribe(id);
     s.subscriptions.erase(it);
     return json{{"subscription", id}, {"dropped", s.events->dropped_total()}};
@@ -291,8 +300,12 @@ void ControlServer::add_ops() {
     a.only({});
     json nodes = json::array();
     for (const auto& n : rt_.stats()) nodes.push_back(n.to_json());
-    return json{{"epoch", rt_.epoch()},           {"waves", rt_.waves_completed()}, {"drops", rt_.drops()},
-                {"paused", rt_.paused()},         {"estopped", rt_.estopped()},     {"nodes", std::move(nodes)},
+    return json{{"epoch", rt_.epoch()},
+                {"waves", rt_.waves_completed()},
+                {"drops", rt_.drops()},
+                {"paused", rt_.paused()},
+                {"estopped", rt_.estopped()},
+                {"nodes", std::move(nodes)},
                 {"events_dropped", s.events->dropped_total()}};
   };
   ops_["stats.reset"] = [this](const Args& a, Session&) {

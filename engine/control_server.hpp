@@ -28,11 +28,11 @@ class Registry;
 namespace fovea::control {
 
 struct ServerOptions {
-  std::filesystem::path base_dir;               // the served graph's directory
+  std::filesystem::path base_dir;                 // the served graph's directory
   std::vector<std::filesystem::path> allow_dirs;  // --allow-dir
-  std::string token;                            // checked on `hello` by sessions that need one (TCP)
-  size_t event_queue = kDefaultEventQueue;      // events per client before the oldest is dropped
-  size_t max_subscriptions = 64;                // per client
+  std::string token;                              // checked on `hello` by sessions that need one (TCP)
+  size_t event_queue = kDefaultEventQueue;        // events per client before the oldest is dropped
+  size_t max_subscriptions = 64;                  // per client
 };
 
 class ControlServer final : public LineService {

@@ -1,15 +1,15 @@
 #include "engine/control_socket.hpp"
 
-#include <arpa/inet.h>
 #include <fcntl.h>
 #include <netdb.h>
-#include <netinet/in.h>
 #include <poll.h>
+#include <unistd.h>
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <sys/eventfd.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
-#include <unistd.h>
 
 #include <cerrno>
 #include <cstdlib>
@@ -25,9 +25,7 @@ namespace {
 
 std::string errno_text() { return std::strerror(errno); }
 
-bool blank(std::string_view line) {
-  return line.find_first_not_of(" \t\r") == std::string_view::npos;
-}
+bool blank(std::string_view line) { return line.find_first_not_of(" \t\r") == std::string_view::npos; }
 
 sockaddr_un unix_address(const fs::path& path) {
   sockaddr_un addr{};
@@ -117,8 +115,7 @@ struct ControlSocket::Client {
   size_t pending() const { return out.size() - out_off; }
 };
 
-ControlSocket::ControlSocket(LineService& service, SocketOptions options)
-    : service_(service), options_(options) {
+ControlSocket::ControlSocket(LineService& service, SocketOptions options) : service_(service), options_(options) {
   wake_fd_ = eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
   if (wake_fd_ < 0) throw std::runtime_error("eventfd: " + errno_text());
 }
@@ -194,9 +191,9 @@ std::string ControlSocket::listen_tcp(const std::string& endpoint) {
   }
   sockaddr_storage bound{};
   socklen_t len = sizeof bound;
-  getsockname(fd, reinterpret_cast<sockaddr*>(&bound), &len);  // NOLINT
+  getsockname(fd, reinterpret_cast<sockaddr*>(&bound), &len);                                               // NOLINT
   int bound_port = bound.ss_family == AF_INET6 ? ntohs(reinterpret_cast<sockaddr_in6*>(&bound)->sin6_port)  // NOLINT
-                                               : ntohs(reinterpret_cast<sockaddr_in*>(&bound)->sin_port);  // NOLINT
+                                               : ntohs(reinterpret_cast<sockaddr_in*>(&bound)->sin_port);   // NOLINT
   listeners_.push_back({fd, true});
   bool v6 = ep.host.find(':') != std::string::npos;
   return (v6 ? "[" + ep.host + "]" : ep.host) + ":" + std::to_string(bound_port);
@@ -269,8 +266,8 @@ void ControlSocket::accept_clients(int listener, bool tcp) {
     int fd = accept4(listener, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
     if (fd < 0) return;  // EAGAIN, or a connection that died in the backlog
     if (clients_.size() >= options_.max_clients) {
-      std::string line = encode_line(error_reply(nullptr, Code::conflict,
-                                                 "too many clients (" + std::to_string(options_.max_clients) + ")"));
+      std::string line = encode_line(
+          error_reply(nullptr, Code::conflict, "too many clients (" + std::to_string(options_.max_clients) + ")"));
       [[maybe_unused]] ssize_t n = send(fd, line.data(), line.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
       close(fd);
       continue;

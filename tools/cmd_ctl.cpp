@@ -77,7 +77,8 @@ void print_error(const json& reply) {
   if (e.contains("path")) std::cerr << " (at " << e["path"].get<std::string>() << ")";
   std::cerr << "\n";
   if (e.contains("errors") && e["errors"].size() > 1)
-    for (const auto& d : e["errors"]) std::cerr << "  " << d.value("pointer", "") << ": " << d.value("message", "") << "\n";
+    for (const auto& d : e["errors"])
+      std::cerr << "  " << d.value("pointer", "") << ": " << d.value("message", "") << "\n";
 }
 
 // Options written after OP: `fovea ctl tx '[...]' --dry-run`, `fovea ctl watch 'object.*' --node seg`.
@@ -135,7 +136,8 @@ int one_shot(const CtlArgs& a, const std::string& op, const std::vector<std::str
     return kRuntimeFailure;
   }
   if (a.raw) std::cout << control::encode_line(reply);
-  else if (reply.value("ok", false)) std::cout << reply["result"].dump(2, ' ', false, json::error_handler_t::replace) << "\n";
+  else if (reply.value("ok", false))
+    std::cout << reply["result"].dump(2, ' ', false, json::error_handler_t::replace) << "\n";
   if (!reply.value("ok", false) && !a.raw) print_error(reply);
   return exit_code_of(reply);
 }
@@ -220,9 +222,10 @@ void add_ctl(CLI::App& app, GlobalOptions& g) {
   cmd->prefix_command();  // OP and its words are passed through as they are
   std::string ops;
   for (const auto& u : control::positional_usage()) ops += "\n  " + u;
-  cmd->footer("OP [WORDS...] sends one request; `-` sends each JSON line of stdin; `watch [PATTERN...] [--node ID]... "
-              "[--count N]` prints events until Ctrl-C.\nPositional words per op (JSON when they parse, else strings):" +
-              ops + "\nExit codes: 0 ok, 1 server unreachable or internal error, 2 usage error or request refused.");
+  cmd->footer(
+      "OP [WORDS...] sends one request; `-` sends each JSON line of stdin; `watch [PATTERN...] [--node ID]... "
+      "[--count N]` prints events until Ctrl-C.\nPositional words per op (JSON when they parse, else strings):" +
+      ops + "\nExit codes: 0 ok, 1 server unreachable or internal error, 2 usage error or request refused.");
   cmd->callback([a, cmd] {
     std::vector<std::string> words = cmd->remaining();
     if (words.empty()) usage("no OP given (try `fovea ctl hello`; `fovea ctl --help` lists the ops)");

@@ -50,7 +50,7 @@ TEST_F(ControlPaths, EscapesAreForbidden) {
   EXPECT_EQ(code_of("../secret/key"), "forbidden");
   EXPECT_EQ(code_of("behaviours/../../secret/key"), "forbidden");
   EXPECT_EQ(code_of("/etc/passwd"), "forbidden");
-  EXPECT_EQ(code_of("link_out/key"), "forbidden");        // a symlink inside that leads out
+  EXPECT_EQ(code_of("link_out/key"), "forbidden");  // a symlink inside that leads out
   // `..` is taken after the symlink, as the kernel does: this names graphs/track.json itself.
   EXPECT_EQ(code_of("link_out/../graphs/track.json"), "ok");
   EXPECT_EQ(code_of("link_out/../secret/key"), "forbidden");

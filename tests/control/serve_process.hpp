@@ -7,8 +7,8 @@
 #include <poll.h>
 #include <signal.h>
 #include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
+#include <sys/wait.h>
 
 #include <cerrno>
 #include <chrono>
@@ -127,7 +127,8 @@ class ServeProcess {
     return true;
   }
   void parse_listening() {
-    for (const auto& [prefix, target] : {std::pair{"listening on unix:", &unix_path_}, std::pair{"listening on tcp:", &tcp_}}) {
+    for (const auto& [prefix, target] :
+         {std::pair{"listening on unix:", &unix_path_}, std::pair{"listening on tcp:", &tcp_}}) {
       auto at = output_.find(prefix);
       if (at == std::string::npos || !target->empty()) continue;
       auto start = at + std::string(prefix).size();

@@ -6,9 +6,9 @@
 #include <sys/stat.h>
 
 #include <fstream>
-#include <sstream>
 #include <random>
 #include <set>
+#include <sstream>
 
 #include "engine/control_client.hpp"
 #include "tests/cli/temp_dir.hpp"
@@ -28,7 +28,8 @@ json served_graph() {
     "fovea": 1,
     "name": "serve-test",
     "nodes": {
-      "cam":  {"type": "io.image_folder", "params": {"path": ")" + images_dir() + R"(", "loop": true, "rate": 100}},
+      "cam":  {"type": "io.image_folder", "params": {"path": ")" +
+                     images_dir() + R"(", "loop": true, "rate": 100}},
       "gray": {"type": "color.convert", "params": {"to": "gray"}},
       "gate": {"type": "flow.gate", "params": {"open": true}},
       "log":  {"type": "io.jsonl_sink", "params": {"path": "out/packets.jsonl", "events": []}}
@@ -52,7 +53,8 @@ class ServeTest : public ::testing::Test {
   std::unique_ptr<ServeProcess> serve(std::vector<std::string> extra = {}) {
     std::vector<std::string> args{graph_file.string(), "--socket", socket_path, "--threads", "2"};
     args.insert(args.end(), extra.begin(), extra.end());
-    auto p = std::make_unique<ServeProcess>(args, std::map<std::string, std::string>{{"XDG_RUNTIME_DIR", tmp.path().string()}});
+    auto p = std::make_unique<ServeProcess>(
+        args, std::map<std::string, std::string>{{"XDG_RUNTIME_DIR", tmp.path().string()}});
     EXPECT_TRUE(p->started()) << p->output();
     return p;
   }
@@ -177,8 +179,7 @@ std::vector<std::string> malformed_requests(int n) {
   const std::vector<std::string> valid = {
       R"({"id": 1, "op": "param.set", "args": {"node": "gate", "param": "open", "value": true}})",
       R"({"id": "x", "op": "tx", "args": {"edits": [{"op": "remove_node", "id": "gray"}]}})",
-      R"({"id": 3, "op": "events.subscribe", "args": {"patterns": ["object.*"]}})",
-      R"({"id": 4, "op": "hello"})"};
+      R"({"id": 3, "op": "events.subscribe", "args": {"patterns": ["object.*"]}})", R"({"id": 4, "op": "hello"})"};
   const std::vector<std::string> wrong_types = {
       R"({"id": 10, "op": "param.set", "args": {"node": 5, "param": "open", "value": true}})",
       R"({"id": 11, "op": "param.set", "args": {"node": "gate", "param": "open", "value": "wide"}})",
@@ -206,7 +207,9 @@ std::vector<std::string> malformed_requests(int n) {
         break;
       }
       case 1: out.push_back(wrong_types[i / 4 % wrong_types.size()]); break;
-      case 2: out.push_back(R"({"id": )" + std::to_string(i) + R"(, "op": "no.such.op)" + std::to_string(i) + "\"}"); break;
+      case 2:
+        out.push_back(R"({"id": )" + std::to_string(i) + R"(, "op": "no.such.op)" + std::to_string(i) + "\"}");
+        break;
       default: {  // random bytes: no newline, not blank
         std::string s(1 + rng() % 200, '\0');
         for (char& ch : s) {
@@ -228,9 +231,10 @@ TEST_F(ServeTest, EveryMalformedRequestGetsAnErrorAndTheServerGoesOn) {
   ok(c, "events.subscribe", {{"patterns", "graph.*"}});
 
   std::vector<std::string> bad = malformed_requests(1200);
-  bad.insert(bad.begin() + 600, "{\"id\": 1, \"op\": \"hello\", \"args\": {\"pad\": \"" + std::string(2 << 20, 'x') + "\"}}");
-  const std::set<std::string> codes = {"parse_error", "bad_request", "unknown_op", "not_found", "invalid_graph",
-                                       "conflict", "forbidden", "too_large", "unauthorized", "internal"};
+  bad.insert(bad.begin() + 600,
+             "{\"id\": 1, \"op\": \"hello\", \"args\": {\"pad\": \"" + std::string(2 << 20, 'x') + "\"}}");
+  const std::set<std::string> codes = {"parse_error", "bad_request", "unknown_op", "not_found",    "invalid_graph",
+                                       "conflict",    "forbidden",   "too_large",  "unauthorized", "internal"};
   size_t replies = 0, too_large = 0;
   // Pipelined in batches: the server reads, replies and reads on while we read.
   for (size_t start = 0; start < bad.size(); start += 100) {
@@ -288,8 +292,8 @@ TEST_F(ServeTest, TcpIsLoopbackOnlyAndNeedsTheToken) {
   std::ofstream(token) << "s3cret-token\n";
   fs::permissions(token, fs::perms::owner_read | fs::perms::owner_write);
   for (const char* addr : {"0.0.0.0:0", "192.0.2.1:7700", "[::]:0"}) {
-    ProcessResult r = run_fovea({"serve", graph_file.string(), "--socket", socket_path, "--tcp", addr, "--token-file",
-                                 token.string()});
+    ProcessResult r = run_fovea(
+        {"serve", graph_file.string(), "--socket", socket_path, "--tcp", addr, "--token-file", token.string()});
     EXPECT_EQ(r.exit_code, 2) << addr << ": " << r.out;
     EXPECT_NE(r.out.find("loopback"), std::string::npos) << r.out;
   }
@@ -306,12 +310,12 @@ TEST_F(ServeTest, TcpIsLoopbackOnlyAndNeedsTheToken) {
   EXPECT_EQ(error_code(c, "stats.get"), "unauthorized");
   ok(c, "hello", {{"token", "s3cret-token"}});
   EXPECT_EQ(ok(c, "graph.get")["graph"]["nodes"].size(), 4u);
-  ok(c, "hello");  // a second hello keeps the session
+  ok(c, "hello");                                                           // a second hello keeps the session
   EXPECT_EQ(error_code(c, "hello", {{"token", "guess"}}), "unauthorized");  // a wrong one ends it
   EXPECT_EQ(error_code(c, "graph.get"), "unauthorized");
   // fovea ctl says hello with the token itself.
-  ProcessResult ctl = run_fovea({"ctl", "--tcp", server->tcp(), "--token-file", token.string(), "param.get", "gray", "to"},
-                                Streams::separate);
+  ProcessResult ctl = run_fovea(
+      {"ctl", "--tcp", server->tcp(), "--token-file", token.string(), "param.get", "gray", "to"}, Streams::separate);
   EXPECT_EQ(ctl.exit_code, 0) << ctl.err;
   EXPECT_EQ(json::parse(ctl.out)["value"], "gray");
   // The Unix socket needs no token: its file mode already says who may connect.
@@ -363,17 +367,19 @@ TEST_F(ServeTest, CtlOneShotScriptAndWatch) {
   EXPECT_NE(refused.err.find("not_found"), std::string::npos) << refused.err;
   ProcessResult usage = run_fovea({"ctl", "--socket", sock, "param.set", "gate"}, Streams::separate);
   EXPECT_EQ(usage.exit_code, 2);
-  ProcessResult unreachable = run_fovea({"ctl", "--socket", (tmp.path() / "none.sock").string(), "hello"}, Streams::separate);
+  ProcessResult unreachable =
+      run_fovea({"ctl", "--socket", (tmp.path() / "none.sock").string(), "hello"}, Streams::separate);
   EXPECT_EQ(unreachable.exit_code, 1);
   ProcessResult raw = run_fovea({"ctl", "--socket", sock, "--json", R"({"node": "gray", "param": "to"})", "param.get"},
                                 Streams::separate);
   EXPECT_EQ(raw.exit_code, 0) << raw.err;
 
   // Script mode: one reply line per request line, in order; an error makes the exit code 2.
-  ProcessResult script = run_fovea_with_stdin(
-      {"ctl", "--socket", sock, "-"},
-      "{\"id\": 1, \"op\": \"hello\"}\n\n{\"id\": 2, \"op\": \"param.get\", \"args\": {\"node\": \"gate\", \"param\": \"open\"}}\n"
-      "not json\n{\"id\": 3, \"op\": \"param.set\", \"args\": {\"node\": \"gate\", \"param\": \"open\", \"value\": true}}\n");
+  ProcessResult script = run_fovea_with_stdin({"ctl", "--socket", sock, "-"},
+                                              "{\"id\": 1, \"op\": \"hello\"}\n\n{\"id\": 2, \"op\": \"param.get\", "
+                                              "\"args\": {\"node\": \"gate\", \"param\": \"open\"}}\n"
+                                              "not json\n{\"id\": 3, \"op\": \"param.set\", \"args\": {\"node\": "
+                                              "\"gate\", \"param\": \"open\", \"value\": true}}\n");
   EXPECT_EQ(script.exit_code, 2) << script.err;
   std::vector<json> lines;
   std::istringstream in(script.out);

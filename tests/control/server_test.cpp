@@ -96,10 +96,11 @@ TEST_F(ControlServerTest, HelloTellsTheVersionsAndTheOps) {
   EXPECT_EQ(h["protocol"], kProtocolVersion);
   EXPECT_EQ(h["graph_format"], kGraphFormatVersion);
   EXPECT_EQ(h["engine"], FOVEA_VERSION);
-  for (const char* op : {"hello", "types.list", "graph.get", "graph.apply", "tx", "node.add", "node.remove",
-                         "node.describe", "node.lifecycle", "edge.connect", "edge.disconnect", "param.get",
-                         "param.set", "events.subscribe", "events.unsubscribe", "stats.get", "stats.reset",
-                         "engine.pause", "engine.resume", "engine.step", "engine.estop"})
+  for (const char* op : {"hello",           "types.list",  "graph.get",     "graph.apply",      "tx",
+                         "node.add",        "node.remove", "node.describe", "node.lifecycle",   "edge.connect",
+                         "edge.disconnect", "param.get",   "param.set",     "events.subscribe", "events.unsubscribe",
+                         "stats.get",       "stats.reset", "engine.pause",  "engine.resume",    "engine.step",
+                         "engine.estop"})
     EXPECT_NE(std::find(h["ops"].begin(), h["ops"].end(), op), h["ops"].end()) << op;
 }
 

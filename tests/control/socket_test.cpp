@@ -1,11 +1,11 @@
 // The control socket's transport with a fake service in place of the runtime: private Unix
 // socket, loopback-only TCP, the request size limit, garbage, clients that vanish, too many
 // clients, and a subscriber that does not read (bounded queue, counted drops, engine never blocked).
+#include <unistd.h>
 #include <gtest/gtest.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
-#include <unistd.h>
 
 #include <condition_variable>
 #include <cstdio>
@@ -192,7 +192,10 @@ TEST_F(ControlSocketTest, AClientVanishingMidRequestIsCleanedUp) {
   ASSERT_TRUE(service.wait_closed(1));
   {
     ControlClient c = connect();
-    c.send_raw(R"({"id": 2, "op": "emit", "args": {"n": 100}})" "\n" R"({"id": 3, "op": "emit"})" "\n");
+    c.send_raw(R"({"id": 2, "op": "emit", "args": {"n": 100}})"
+               "\n"
+               R"({"id": 3, "op": "emit"})"
+               "\n");
   }  // gone before reading the replies and events
   ASSERT_TRUE(service.wait_closed(2));
   ControlClient c = connect();
