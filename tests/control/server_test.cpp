@@ -70,12 +70,17 @@ class ControlServerTest : public ::testing::Test {
   bool wait_for_event(const std::string& name) {
     std::deque<Event> got;
     for (int rounds = 0; rounds < 1000; ++rounds) {
+      // Count the wake-ups before draining: an event pushed after take() wakes again.
+      int seen;
+      {
+        std::lock_guard lock(mu);
+        seen = wakes;
+      }
       session->events->take(got);
       for (const auto& e : got)
         if (e.name == name) return true;
       got.clear();
       std::unique_lock lock(mu);
-      int seen = wakes;
       if (!cv.wait_for(lock, std::chrono::seconds(10), [&] { return wakes > seen; })) return false;
     }
     return false;
