@@ -264,6 +264,8 @@ void BM_Switch(benchmark::State& state) {
   std::mt19937 rng(20261214);
   std::uniform_int_distribution<int> gap(1, 6);
   std::vector<double> latency, commit, captured, trip, dry;
+  TxOptions dry_run;
+  dry_run.dry_run = true;
   const int64_t first_frame = g_sink.frames();
   const double start = rt->clock().now();
   for (auto _ : state) {
@@ -276,7 +278,7 @@ void BM_Switch(benchmark::State& state) {
     // Untimed: the same request as a dry run, i.e. what parsing and validation cost alone.
     const double d0 = rt->clock().now();
     if (auto edits = parse_edits(json::parse(request), "/args/edits", errors))
-      rt->transact(*edits, TxOptions{.dry_run = true});
+      rt->transact(*edits, dry_run);
     dry.push_back(rt->clock().now() - d0);
 
     const double t0 = rt->clock().now();

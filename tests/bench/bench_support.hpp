@@ -180,7 +180,7 @@ class LoopingCamera final : public Node {
 class ServedSocket {
  public:
   ServedSocket(Runtime& runtime, const Registry& registry)
-      : server_(runtime, registry, {.base_dir = std::filesystem::temp_directory_path()}), socket_(server_) {
+      : server_(runtime, registry, options()), socket_(server_) {
     path_ = socket_.listen_unix();
     loop_ = std::thread([this] { socket_.run(); });
   }
@@ -194,6 +194,11 @@ class ServedSocket {
   const std::filesystem::path& path() const { return path_; }
 
  private:
+  static control::ServerOptions options() {
+    control::ServerOptions o;
+    o.base_dir = std::filesystem::temp_directory_path();
+    return o;
+  }
   control::ControlServer server_;
   control::ControlSocket socket_;
   std::filesystem::path path_;
