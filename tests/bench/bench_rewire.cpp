@@ -148,14 +148,15 @@ const Registry& rewire_registry() {
 
 // The streamed graph; with `grow`, a dilation between the opening and the sink.
 json rewire_graph(bool grow, int open_size = 5) {
-  json g = {{"fovea", 1},
-            {"name", "rewire"},
-            {"nodes",
-             {{"camera", {{"type", "bench.camera"}}},
-              {"gray", {{"type", "color.convert"}, {"params", {{"to", "gray"}}}}},
-              {"open", {{"type", "morph.filter"}, {"params", {{"op", "open"}, {"size", open_size}, {"shape", "ellipse"}}}}},
-              {"sink", {{"type", "bench.epoch_sink"}}}}},
-            {"edges", json::array({edge("camera.image", "gray.image"), edge("gray.image", "open.image")})}};
+  json g = {
+      {"fovea", 1},
+      {"name", "rewire"},
+      {"nodes",
+       {{"camera", {{"type", "bench.camera"}}},
+        {"gray", {{"type", "color.convert"}, {"params", {{"to", "gray"}}}}},
+        {"open", {{"type", "morph.filter"}, {"params", {{"op", "open"}, {"size", open_size}, {"shape", "ellipse"}}}}},
+        {"sink", {{"type", "bench.epoch_sink"}}}}},
+      {"edges", json::array({edge("camera.image", "gray.image"), edge("gray.image", "open.image")})}};
   if (grow) {
     g["nodes"]["grow"] = {{"type", "morph.filter"}, {"params", {{"op", "dilate"}, {"size", 3}, {"shape", "rect"}}}};
     g["edges"].push_back(edge("open.image", "grow.image"));
@@ -244,7 +245,8 @@ class Switches {
 struct ControlPath {
   ServedSocket served;
   control::ControlClient client;
-  explicit ControlPath(Runtime& rt) : served(rt, rewire_registry()), client(control::ControlClient::connect_unix(served.path())) {}
+  explicit ControlPath(Runtime& rt)
+      : served(rt, rewire_registry()), client(control::ControlClient::connect_unix(served.path())) {}
   // The `tx` op with these edits; the epoch after it, or 0 when it failed (`error` says why).
   uint64_t tx(const std::string& edits, std::string& error) {
     json reply = client.request("tx", {{"edits", json::parse(edits)}});
@@ -277,8 +279,7 @@ void BM_Switch(benchmark::State& state) {
     Diagnostics errors;
     // Untimed: the same request as a dry run, i.e. what parsing and validation cost alone.
     const double d0 = rt->clock().now();
-    if (auto edits = parse_edits(json::parse(request), "/args/edits", errors))
-      rt->transact(*edits, dry_run);
+    if (auto edits = parse_edits(json::parse(request), "/args/edits", errors)) rt->transact(*edits, dry_run);
     dry.push_back(rt->clock().now() - d0);
 
     const double t0 = rt->clock().now();
@@ -313,7 +314,8 @@ void BM_Switch(benchmark::State& state) {
   control.reset();
   stop(*rt);
   if (g_sink.regressions() != 0)
-    state.SkipWithError((std::to_string(g_sink.regressions()) + " packets of an older epoch after a newer one").c_str());
+    state.SkipWithError(
+        (std::to_string(g_sink.regressions()) + " packets of an older epoch after a newer one").c_str());
   state.counters["p50_ms"] = quantile(latency, 0.5) * 1e3;
   state.counters["p99_ms"] = quantile(latency, 0.99) * 1e3;
   state.counters["max_ms"] = quantile(latency, 1.0) * 1e3;

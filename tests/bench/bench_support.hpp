@@ -179,8 +179,7 @@ class LoopingCamera final : public Node {
 // a new 0700 directory), its poll loop on a thread of its own: as `fovea serve` runs them.
 class ServedSocket {
  public:
-  ServedSocket(Runtime& runtime, const Registry& registry)
-      : server_(runtime, registry, options()), socket_(server_) {
+  ServedSocket(Runtime& runtime, const Registry& registry) : server_(runtime, registry, options()), socket_(server_) {
     path_ = socket_.listen_unix();
     loop_ = std::thread([this] { socket_.run(); });
   }
