@@ -1,5 +1,7 @@
 #include "engine/types.hpp"
 
+#include <cmath>
+
 #include <opencv2/core.hpp>
 
 namespace fovea {
@@ -22,7 +24,35 @@ json to_json(const Blob& b) {
   return j;
 }
 
+json to_json(const PtuState& s) {
+  return {{"pan", s.pan}, {"tilt", s.tilt}, {"pan_speed", s.pan_speed}, {"tilt_speed", s.tilt_speed},
+          {"moving", s.moving}, {"at_limit", s.at_limit}};
+}
+
+json to_json(const PtuCmd& c) {
+  const char* mode = c.mode == PtuCmd::Mode::absolute ? "absolute" : c.mode == PtuCmd::Mode::relative ? "relative" : "velocity";
+  return {{"mode", mode}, {"pan", c.pan}, {"tilt", c.tilt}};
+}
+
+json to_json(const BasePose& p) {
+  return {{"x", p.x}, {"y", p.y}, {"heading", p.heading}, {"v", p.v}, {"w", p.w}};
+}
+
+json to_json(const Twist& t) { return {{"v", t.v}, {"w", t.w}}; }
+
+json to_json(const Scan& s) {
+  json ranges = json::array();
+  for (float r : s.ranges) ranges.push_back(std::isfinite(r) ? json(r) : json(nullptr));  // JSON has no inf
+  return {{"angle_min", s.angle_min}, {"angle_increment", s.angle_increment}, {"range_min", s.range_min},
+          {"range_max", s.range_max}, {"ranges", ranges}};
+}
+
 namespace {
+
+template <class T>
+json typed_json(const void* v) {
+  return to_json(*static_cast<const T*>(v));
+}
 
 const char* depth_name(int depth) {
   switch (depth) {
@@ -75,12 +105,14 @@ const PortType kObjects{"objects", any_json, "classified objects"};
 const PortType kTrack{"track", any_json, "a tracked target"};
 const PortType kHeading{"heading", any_json, "a direction (rad)"};
 const PortType kDistance{"distance", any_json, "a distance (m)"};
-const PortType kPtuState{"ptu_state", any_json, "PTU pan/tilt state"};
-const PortType kPtuCmd{"ptu_cmd", any_json, "PTU command"};
-const PortType kBasePose{"base_pose", any_json, "base pose x, y, heading"};
-const PortType kTwist{"twist", any_json, "velocity command v, w"};
-const PortType kScan{"scan", any_json, "laser scan"};
 const PortType kGoal{"goal", any_json, "motion goal"};
+
+// The robot's state and command types (the simulated and real devices, hw/).
+const PortType kPtuState{"ptu_state", typed_json<PtuState>, "PTU pan/tilt (rad) and speeds (rad/s)"};
+const PortType kPtuCmd{"ptu_cmd", typed_json<PtuCmd>, "PTU command: absolute, relative or velocity"};
+const PortType kBasePose{"base_pose", typed_json<BasePose>, "base pose x, y (m), heading (rad), v, w"};
+const PortType kTwist{"twist", typed_json<Twist>, "velocity command v (m/s), w (rad/s)"};
+const PortType kScan{"scan", typed_json<Scan>, "planar laser scan, ranges in m"};
 
 }  // namespace
 
@@ -90,6 +122,11 @@ const PortType& PortTraits<Blobs>::type() { return kBlobs; }
 const PortType& PortTraits<Text>::type() { return kText; }
 const PortType& PortTraits<JsonValue>::type() { return kJson; }
 const PortType& PortTraits<AnyPacket>::type() { return kAny; }
+const PortType& PortTraits<PtuState>::type() { return kPtuState; }
+const PortType& PortTraits<PtuCmd>::type() { return kPtuCmd; }
+const PortType& PortTraits<BasePose>::type() { return kBasePose; }
+const PortType& PortTraits<Twist>::type() { return kTwist; }
+const PortType& PortTraits<Scan>::type() { return kScan; }
 
 const std::vector<const PortType*>& all_port_types() {
   static const std::vector<const PortType*> all{&kImage,   &kMask,     &kBlobs,   &kObjects,

@@ -59,6 +59,47 @@ struct JsonValue {
   json value;
 };
 
+// ---- robot state and commands (DESIGN §2, §13: SI units, REP 103 frames) ----
+
+// `ptu_state`: pan and tilt (rad; pan > 0 turns left, tilt > 0 looks up) and their speeds (rad/s).
+struct PtuState {
+  double pan = 0, tilt = 0;
+  double pan_speed = 0, tilt_speed = 0;
+  bool moving = false;
+  bool at_limit = false;  // the last command asked for a position beyond a limit
+};
+json to_json(const PtuState& s);
+
+// `ptu_cmd`: a target position (absolute, or relative to the last target) or a speed per axis.
+struct PtuCmd {
+  enum class Mode { absolute, relative, velocity };
+  Mode mode = Mode::absolute;
+  double pan = 0, tilt = 0;  // rad, or rad/s for velocity
+};
+json to_json(const PtuCmd& c);
+
+// `base_pose`: the base frame on the floor in the odometry frame (m, rad) and its speeds.
+struct BasePose {
+  double x = 0, y = 0, heading = 0;
+  double v = 0, w = 0;  // m/s forward, rad/s counter-clockwise
+};
+json to_json(const BasePose& p);
+
+// `twist`: a velocity command for a differential-drive base.
+struct Twist {
+  double v = 0, w = 0;
+};
+json to_json(const Twist& t);
+
+// `scan`: one planar laser sweep, counter-clockwise from angle_min (rad, in the laser frame);
+// a beam that hits nothing within range_max reads +infinity.
+struct Scan {
+  double angle_min = 0, angle_increment = 0;
+  double range_min = 0, range_max = 0;
+  std::vector<float> ranges;
+};
+json to_json(const Scan& s);
+
 // A handle to "any packet": used by nodes whose ports accept every type.
 struct AnyPacket {};
 
@@ -73,6 +114,11 @@ FOVEA_PORT_TRAITS(Blobs)
 FOVEA_PORT_TRAITS(Text)
 FOVEA_PORT_TRAITS(JsonValue)
 FOVEA_PORT_TRAITS(AnyPacket)
+FOVEA_PORT_TRAITS(PtuState)
+FOVEA_PORT_TRAITS(PtuCmd)
+FOVEA_PORT_TRAITS(BasePose)
+FOVEA_PORT_TRAITS(Twist)
+FOVEA_PORT_TRAITS(Scan)
 #undef FOVEA_PORT_TRAITS
 
 }  // namespace fovea
