@@ -25,7 +25,8 @@ include(GNUInstallDirs)
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 include(cmake/FoveaWarnings.cmake)
 
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(spdlog REQUIRED)
@@ -52,10 +53,23 @@ target_link_libraries(fovea_operators PUBLIC fovea_engine
   PRIVATE opencv_imgproc opencv_imgcodecs opencv_videoio spdlog::spdlog)
 fovea_warnings(fovea_operators)
 
+# ---- fovea_hw: device interfaces and back-ends, the simulated world and camera (hw/sim/) ----
+file(GLOB_RECURSE FOVEA_HW_SOURCES CONFIGURE_DEPENDS hw/*.cpp)
+add_library(fovea_hw SHARED ${FOVEA_HW_SOURCES})
+add_library(fovea::hw ALIAS fovea_hw)
+target_link_libraries(fovea_hw PUBLIC fovea_engine Eigen3::Eigen
+  PRIVATE opencv_imgproc opencv_calib3d)
+fovea_warnings(fovea_hw)
+# The per-pixel renderer and ray intersections are optimised in every build type: unoptimised
+# Eigen makes a Debug or ASan frame take seconds, and the hw tests render hundreds of frames.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(hw/sim/renderer.cpp hw/sim/scene.cpp PROPERTIES COMPILE_OPTIONS "-O2")
+endif()
+
 # ---- fovea CLI ----
 file(GLOB FOVEA_TOOL_SOURCES CONFIGURE_DEPENDS tools/*.cpp)
 add_executable(fovea ${FOVEA_TOOL_SOURCES})
-target_link_libraries(fovea PRIVATE fovea_operators fovea_engine spdlog::spdlog
+target_link_libraries(fovea PRIVATE fovea_operators fovea_hw fovea_engine spdlog::spdlog
   opencv_imgproc opencv_imgcodecs)
 find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 target_include_directories(fovea SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})

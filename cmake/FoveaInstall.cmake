@@ -23,6 +23,10 @@ install(TARGETS fovea_engine fovea_operators fovea
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
+# The CLI needs libfovea_hw at run time. It is not exported yet: its headers use Eigen, which the
+# package would then have to find for consumers; the hw.* device nodes' issue exports it.
+install(TARGETS fovea_hw LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+
 # Headers keep their repository paths under include/fovea/ ("engine/graph.hpp"), which is the
 # INSTALL_INTERFACE include directory of fovea_engine.
 foreach(dir engine operators)

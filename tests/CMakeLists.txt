@@ -30,6 +30,10 @@ fovea_test_suite(fovea_engine_tests engine)
 fovea_test_suite(fovea_operator_tests operators)
 fovea_test_suite(fovea_cli_tests cli)
 fovea_test_suite(fovea_control_tests control)
+fovea_test_suite(fovea_hw_tests hw)
+if(TARGET fovea_hw_tests)
+  target_link_libraries(fovea_hw_tests PRIVATE fovea_hw opencv_calib3d)
+endif()
 
 # Whole-program checks: CLI, golden cases, schema, packaging (each file owns its tests).
 include(${CMAKE_CURRENT_SOURCE_DIR}/checks.cmake OPTIONAL)

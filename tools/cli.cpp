@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "engine/params.hpp"
+#include "hw/register.hpp"
 #include "operators/register.hpp"
 
 namespace fovea::cli {
@@ -10,6 +11,7 @@ namespace fovea::cli {
 Registry make_registry(const GlobalOptions& g) {
   Registry r;
   register_builtin_operators(r);
+  register_hw_nodes(r);
   for (const auto& p : g.plugins) {
     try {
       load_plugin(r, p);
