@@ -59,17 +59,16 @@ ParseResult parse_request(std::string_view line) {
   if (nesting_depth(line, kMaxDepth) > kMaxDepth)
     return fail(Code::parse_error,
                 "the request nests arrays and objects deeper than " + std::to_string(kMaxDepth) + " levels");
-  if (!json::accept(line)) {
-    json ignored;
-    std::vector<JsonError> errs;
-    parse_json_strict(line, ignored, errs);
-    std::string why = errs.empty() ? "not valid JSON" : errs.front().message;
-    if (!errs.empty() && errs.front().column > 0) why += " (column " + std::to_string(errs.front().column) + ")";
-    return fail(Code::parse_error, why);
-  }
+  // One strict pass: a syntax error is reported with an empty pointer, a duplicate key with its own.
   json j;
   std::vector<JsonError> errs;
   if (!parse_json_strict(line, j, errs)) {
+    auto syntax = std::find_if(errs.begin(), errs.end(), [](const JsonError& e) { return e.pointer.empty(); });
+    if (syntax != errs.end() || errs.empty()) {
+      std::string why = syntax == errs.end() ? "not valid JSON" : syntax->message;
+      if (syntax != errs.end() && syntax->column > 0) why += " (column " + std::to_string(syntax->column) + ")";
+      return fail(Code::parse_error, why);
+    }
     ParseResult dup = request_from_json(std::move(j));  // for the id only
     r.id = dup.request ? dup.request->id : dup.id;
     const JsonError& e = errs.front();
