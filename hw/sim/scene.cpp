@@ -123,8 +123,9 @@ V3 Primitive::normal_at(const V3& p) const {
 }
 
 const Color& Scene::floor_color(float x, float y) const {
-  for (const auto& r : rooms)
-    if (x >= r.min.x() && x <= r.max.x() && y >= r.min.y() && y <= r.max.y()) return r.floor;
+  // Later rooms lie on earlier ones (a stock area in a hall), as on the map.
+  for (auto r = rooms.rbegin(); r != rooms.rend(); ++r)
+    if (x >= r->min.x() && x <= r->max.x() && y >= r->min.y() && y <= r->max.y()) return r->floor;
   return floor;
 }
 
