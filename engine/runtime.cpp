@@ -316,7 +316,7 @@ void Runtime::Impl::admit(std::unique_ptr<Wave> owned_wave) {
       arrive(st, index, sp.nodes[l], ready);
     }
   }
-  arena->execute([&] {
+  in_arena([&] {
     spawn(w, [this, w] {
       std::vector<std::pair<Wave*, int>> r;
       finish_local(w, 0, r);
@@ -395,7 +395,7 @@ void Runtime::Impl::pump() {
       take_step_locked();
       ++in_flight;
     }
-    arena->execute([this, src] { spawn(src, [this, src] { capture_pulled(*src); }); });
+    in_arena([this, src] { spawn(src, [this, src] { capture_pulled(*src); }); });
   }
 }
 
@@ -609,7 +609,7 @@ void Runtime::Impl::run_threaded() {
     std::unique_lock lock(flow_mu);
     flow_cv.wait(lock, [&] { return idle_locked(); });
   }
-  arena->execute([&] { tasks.wait(); });
+  in_arena([&] { tasks.wait(); });
   tsan_acquire(&tasks);
 }
 
@@ -664,7 +664,7 @@ void Runtime::Impl::run_deterministic() {
     auto w = capture(next, src.seq, det_origin + src.stamp, eos);
     if (w) {
       admit(std::move(w));
-      arena->execute([&] { tasks.wait(); });
+      in_arena([&] { tasks.wait(); });
       tsan_acquire(&tasks);
     } else {
       std::lock_guard lock(flow_mu);

@@ -30,6 +30,8 @@
 
 namespace fovea {
 
+inline char tsan_arena_token;  // an address for engine/tsan.hpp edges around task_arena::execute
+
 struct Wave {
   uint64_t ticket = 0;
   int source = -1;  // node index
@@ -182,16 +184,55 @@ struct Runtime::Impl {
   void deactivate_all();
 
   // runtime.cpp: waves
+  // Runs f inside the arena and waits. A non-arena thread's functor is run by a worker through
+  // libtbb's uninstrumented hand-off: the worker's read of the functor is not instrumented
+  // (InArena), and the global token gives TSan the edges both ways.
+  template <class F>
+  struct InArena {
+    F* f;
+    FOVEA_NO_TSAN void operator()() const {
+      F* local = f;
+      run(local);
+    }
+    static void run(F* local) {
+      tsan_acquire(&tsan_arena_token);
+      (*local)();
+      tsan_release(&tsan_arena_token);
+    }
+  };
+  template <class F>
+  void in_arena(F&& f) {
+    tsan_release(&tsan_arena_token);
+    arena->execute(InArena<std::remove_reference_t<F>>{&f});
+    tsan_acquire(&tsan_arena_token);
+  }
   // Runs f on the arena; `key` is what the task works on (a happens-before edge for TSan).
   template <class F>
   void spawn(const void* key, F&& f) {
     tsan_release(key);
-    tasks.run([this, key, f = std::forward<F>(f)] {
-      tsan_acquire(key);
-      f();
-      tsan_release(&tasks);
-    });
+    tasks.run(Spawned<std::decay_t<F>>{this, key, std::forward<F>(f)});
   }
+  // The task object TBB runs. TBB builds it in its own memory and hands it to a worker through
+  // queues TSan cannot see, so the worker's first read of its members would be reported as a
+  // race; that read copies them to the worker's stack, uninstrumented, and everything after it
+  // is ordered by the release/acquire on `key`.
+  template <class F>
+  struct Spawned {
+    Impl* impl;
+    const void* key;
+    F f;
+    FOVEA_NO_TSAN void operator()() const {
+      Impl* self = impl;
+      const void* k = key;
+      F local = f;
+      run_spawned(self, k, local);
+    }
+    static void run_spawned(Impl* self, const void* k, F& local) {
+      tsan_acquire(k);
+      local();
+      tsan_release(&self->tasks);
+    }
+  };
   void gather_inputs(const PlanNode& pn, const Wave& w, std::span<Packet> in);
   void publish_latest(Wave* w, int node, std::span<const Packet> outs);
   void error_event(std::vector<Event>& events, const std::string& node, const WaveMeta& m, const std::string& what);

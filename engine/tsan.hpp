@@ -13,8 +13,13 @@
 #endif
 
 #ifdef FOVEA_TSAN
+#define FOVEA_NO_TSAN __attribute__((no_sanitize("thread")))
 extern "C" void __tsan_acquire(void* addr);
 extern "C" void __tsan_release(void* addr);
+#endif
+
+#ifndef FOVEA_NO_TSAN
+#define FOVEA_NO_TSAN
 #endif
 
 namespace fovea {
