@@ -35,7 +35,7 @@ struct PortSpec {
   // `command.timeout` (DESIGN §6, actuator safety). `safe_action` names what the node then does
   // ("hold", "stop") for docs and describe.
   double deadline = 0;
-  std::string safe_action;
+  std::string safe_action{};  // (a default initializer: brace-initialised PortSpecs may omit it)
 };
 
 struct ParamSpec {
