@@ -56,4 +56,23 @@ void print_diagnostics(const Diagnostics& d) {
   if (d.size() > 1) std::cerr << d.size() << " problems\n";
 }
 
+std::optional<GraphSpec> load_checked(const std::string& file, const Registry& registry, const GraphOptions& options) {
+  LoadResult r = load_and_validate(file, registry, options.load_options());
+  if (!r.ok()) {
+    print_diagnostics(r.errors);
+    return std::nullopt;
+  }
+  return std::move(r.graph);
+}
+
+std::unique_ptr<Runtime> make_runtime(const Registry& registry, GraphSpec graph, const RunOptions& options,
+                                      const std::string& file) {
+  try {
+    return std::make_unique<Runtime>(registry, std::move(graph), options);
+  } catch (const ConfigError& e) {
+    std::cerr << file << ": cannot configure " << e.what() << "\n";
+    return nullptr;
+  }
+}
+
 }  // namespace fovea::cli

@@ -4,10 +4,13 @@
 
 #include <CLI/CLI.hpp>
 
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "engine/graph.hpp"
+#include "engine/runtime.hpp"
 #include "engine/registry.hpp"
 
 namespace fovea::cli {
@@ -40,6 +43,13 @@ struct GraphOptions {
 
 // Prints each diagnostic to stderr as "file:line:col: /pointer: message".
 void print_diagnostics(const Diagnostics& d);
+
+// Loads and validates a graph file with --arg/--set; prints every problem and returns nullopt.
+std::optional<GraphSpec> load_checked(const std::string& file, const Registry& registry, const GraphOptions& options);
+// Builds the runtime; a node that cannot configure is reported as "FILE: cannot configure ..."
+// and nullptr returned (the caller exits 2).
+std::unique_ptr<Runtime> make_runtime(const Registry& registry, GraphSpec graph, const RunOptions& options,
+                                      const std::string& file);
 
 // Subcommands.
 void add_run(CLI::App& app, GlobalOptions& g);

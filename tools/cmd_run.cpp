@@ -60,22 +60,14 @@ struct RunArgs {
 
 int run(const RunArgs& a, const GlobalOptions& g) {
   Registry registry = make_registry(g);
-  LoadResult r = load_and_validate(a.graph, registry, a.graph_options.load_options());
-  if (!r.ok()) {
-    print_diagnostics(r.errors);
-    return kUsage;
-  }
+  std::optional<GraphSpec> graph = load_checked(a.graph, registry, a.graph_options);
+  if (!graph) return kUsage;
   RunOptions opt;
   opt.deterministic = a.deterministic;
   opt.threads = a.threads;
   opt.max_frames = a.max_frames;
-  std::unique_ptr<Runtime> rt;
-  try {
-    rt = std::make_unique<Runtime>(registry, std::move(r.graph), opt);
-  } catch (const ConfigError& e) {
-    std::cerr << a.graph << ": cannot configure " << e.what() << "\n";
-    return kUsage;
-  }
+  std::unique_ptr<Runtime> rt = make_runtime(registry, std::move(*graph), opt, a.graph);
+  if (!rt) return kUsage;
   int64_t errors = 0;
   std::mutex err_mu;
   rt->bus().subscribe({"node.error"}, {}, [&](const Event& e) {

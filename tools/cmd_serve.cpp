@@ -99,22 +99,14 @@ int serve(const ServeArgs& a, const GlobalOptions& g) {
     }
   }
   Registry registry = make_registry(g);
-  LoadResult r = load_and_validate(a.graph, registry, a.graph_options.load_options());
-  if (!r.ok()) {
-    print_diagnostics(r.errors);
-    return kUsage;
-  }
+  std::optional<GraphSpec> graph = load_checked(a.graph, registry, a.graph_options);
+  if (!graph) return kUsage;
   RunOptions opt;
   opt.deterministic = a.deterministic;
   opt.threads = a.threads;
   opt.keep_alive = true;  // a source that ends leaves the engine up: a transaction may add one
-  std::unique_ptr<Runtime> rt;
-  try {
-    rt = std::make_unique<Runtime>(registry, std::move(r.graph), opt);
-  } catch (const ConfigError& e) {
-    std::cerr << a.graph << ": cannot configure " << e.what() << "\n";
-    return kUsage;
-  }
+  std::unique_ptr<Runtime> rt = make_runtime(registry, std::move(*graph), opt, a.graph);
+  if (!rt) return kUsage;
   so.base_dir = std::filesystem::absolute(a.graph).parent_path();
   for (const auto& d : a.allow_dirs) so.allow_dirs.emplace_back(d);
   so.event_queue = a.event_queue;

@@ -130,13 +130,8 @@ int run_sim(const SimArgs& a, const GlobalOptions& g) {
   RunOptions opt;
   opt.deterministic = true;
   opt.threads = a.threads;
-  std::unique_ptr<Runtime> rt;
-  try {
-    rt = std::make_unique<Runtime>(registry, std::move(lr.graph), opt);
-  } catch (const ConfigError& e) {
-    std::cerr << a.graph << ": cannot configure " << e.what() << "\n";
-    return kUsage;
-  }
+  std::unique_ptr<Runtime> rt = make_runtime(registry, std::move(lr.graph), opt, a.graph);
+  if (!rt) return kUsage;
 
   std::ofstream events(out / "events.jsonl", std::ios::binary);
   std::mutex mu;
