@@ -31,6 +31,7 @@ find_package(TBB REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
 
 # ---- fovea_engine: packets, node contract, registry, graph files, runtime ----
 file(GLOB FOVEA_ENGINE_SOURCES CONFIGURE_DEPENDS engine/*.cpp)
@@ -57,8 +58,10 @@ fovea_warnings(fovea_operators)
 file(GLOB_RECURSE FOVEA_HW_SOURCES CONFIGURE_DEPENDS hw/*.cpp)
 add_library(fovea_hw SHARED ${FOVEA_HW_SOURCES})
 add_library(fovea::hw ALIAS fovea_hw)
+# espeak-ng (hw.speech) ships a pkg-config file, no CMake package.
+pkg_check_modules(ESPEAK_NG REQUIRED IMPORTED_TARGET espeak-ng)
 target_link_libraries(fovea_hw PUBLIC fovea_engine Eigen3::Eigen
-  PRIVATE opencv_imgproc opencv_calib3d)
+  PRIVATE opencv_imgproc opencv_calib3d PkgConfig::ESPEAK_NG)
 fovea_warnings(fovea_hw)
 # The per-pixel renderer and ray intersections are optimised in every build type: unoptimised
 # Eigen makes a Debug or ASan frame take seconds, and the hw tests render hundreds of frames.

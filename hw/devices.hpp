@@ -5,11 +5,20 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "engine/types.hpp"
 #include "hw/robot_description.hpp"
 
 namespace fovea::hw {
+
+// Something a device reported on its own or a back-end noticed: an axis-limit hit, a protocol
+// error, a reply that never came. The device node publishes each as an engine event with this
+// name (`ptu.limit`, `ptu.error`, `ptu.timeout`, ...) and payload; the node never blocks on it.
+struct DeviceEvent {
+  std::string name;
+  json payload = json::object();
+};
 
 class PtuDevice {
  public:
@@ -19,6 +28,8 @@ class PtuDevice {
   virtual void stop(double t) = 0;  // hold the current position
   virtual PtuAxisLimits pan_limits() const = 0;
   virtual PtuAxisLimits tilt_limits() const = 0;
+  // Events since the last call, oldest first (taken out once).
+  virtual std::vector<DeviceEvent> take_events() { return {}; }
 };
 
 class BaseDevice {
@@ -28,6 +39,7 @@ class BaseDevice {
   virtual BasePose odometry(double t) = 0;
   virtual void stop(double t) = 0;  // v = w = 0 under the deceleration limits
   virtual BaseLimits limits() const = 0;
+  virtual std::vector<DeviceEvent> take_events() { return {}; }
 };
 
 class LaserDevice {
