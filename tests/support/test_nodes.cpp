@@ -258,6 +258,38 @@ class Actuator final : public Node {
   void safe_action(std::string_view reason) override { ActuatorLog::get().add(id() + " safe " + std::string(reason)); }
 };
 
+// Live source of device commands: `values[i]` ([a, b]) on wave i, as a twist (v, w) or an
+// absolute PTU command (pan, tilt), then silence — the way a behaviour that ended goes quiet.
+class Command final : public Node {
+ public:
+  static constexpr Out<Twist> kTwist{0};
+  static constexpr Out<PtuCmd> kPtu{1};
+  static NodeSpec spec() {
+    return SpecBuilder("test.command", "Scripted twist / PTU commands, one per wave, then silence.")
+        .source(SourceKind::live)
+        .output(kTwist, "twist", "values[i] as {v, w}")
+        .output(kPtu, "ptu", "values[i] as an absolute {pan, tilt}")
+        .param({"values", ParamType::any_json, json::array(), {}, {}, {}, "list of [a, b]"})
+        .number("period", 0.05, 0.001, {}, "seconds between commands");
+  }
+  void configure(const Params& p) override {
+    values_ = p.at("values");
+    period_ = p.get<double>("period");
+  }
+  double period() const override { return period_; }
+  void process(Context& ctx) override {
+    if (i_ >= values_.size()) return;
+    const json& v = values_[i_++];
+    ctx.out(kTwist, Twist{v.at(0).get<double>(), v.at(1).get<double>()});
+    ctx.out(kPtu, PtuCmd{PtuCmd::Mode::absolute, v.at(0).get<double>(), v.at(1).get<double>()});
+  }
+
+ private:
+  json values_;
+  size_t i_ = 0;
+  double period_ = 0.05;
+};
+
 }  // namespace
 
 ActuatorLog& ActuatorLog::get() {
@@ -282,6 +314,7 @@ void register_test_nodes(Registry& r) {
   r.add<Latch>();
   r.add<ConfigFail>();
   r.add<Actuator>();
+  r.add<Command>();
   r.add<Counter>();
   r.add<Live>();
   r.add<Pass>();

@@ -15,6 +15,7 @@
 //   test.latch    forwards; configure() waits for a pass of the TestGate `latch`
 //   test.configfail forwards; configure() throws (fail) or activate() throws (fail_activate)
 //   test.actuator sink with a 0.25 s command deadline; logs commands and safe actions
+//   test.command  live source of scripted twist / PTU commands, then silence
 
 #include <condition_variable>
 #include <map>
