@@ -35,10 +35,11 @@ void on_crash(int sig) {
       done += static_cast<size_t>(n);
     }
   }
-  // The previous disposition (a sanitizer's report, the default core dump) takes over: a fault
-  // re-executes and faults again, a raised signal is delivered when this handler returns.
+  // The previous disposition (a sanitizer's report, the default core dump) takes over: the signal,
+  // blocked while this handler runs, is raised again and delivered to it when the handler returns
+  // (a signal sent by kill() or raise() would otherwise be lost; a real fault would re-fault).
   sigaction(sig, &g_previous[sig], nullptr);
-  if (sig == SIGABRT) raise(sig);
+  raise(sig);
 }
 
 void install_once() {
