@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "engine/control_protocol.hpp"
+#include "engine/edit_apply.hpp"
 
 namespace fovea::control {
 
@@ -18,12 +19,6 @@ fs::path resolved(const fs::path& p) {
   return r;
 }
 
-bool within(const fs::path& p, const fs::path& root) {
-  auto [root_end, p_end] = std::mismatch(root.begin(), root.end(), p.begin(), p.end());
-  // A trailing empty component ("dir/") matches anything.
-  return root_end == root.end() || (std::next(root_end) == root.end() && root_end->empty());
-}
-
 }  // namespace
 
 AllowedRoots::AllowedRoots(const fs::path& base) : base_(resolved(base)) { roots_.push_back(base_); }
@@ -33,9 +28,8 @@ void AllowedRoots::add(const fs::path& root) {
   if (std::find(roots_.begin(), roots_.end(), r) == roots_.end()) roots_.push_back(r);
 }
 
-bool AllowedRoots::inside(const fs::path& p) const {
-  return std::any_of(roots_.begin(), roots_.end(), [&](const fs::path& root) { return within(p, root); });
-}
+// One containment rule for the control socket and for transactions (engine/edit_apply.hpp).
+bool AllowedRoots::inside(const fs::path& p) const { return path_inside(p, roots_); }
 
 fs::path AllowedRoots::resolve(const std::string& path, const std::string& where) const {
   if (path.empty()) throw ControlError(Code::bad_request, "the path is empty", where);
