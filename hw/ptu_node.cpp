@@ -3,6 +3,8 @@
 #include <cmath>
 
 #include "hw/device_params.hpp"
+#include "hw/robot_description.hpp"
+#include "hw/serial/ptu_serial.hpp"
 #include "hw/sim/sim_devices.hpp"
 
 namespace fovea::hw {
@@ -33,9 +35,13 @@ NodeSpec Ptu::spec() {
       .deadline(0.5, "hold")
       .output(kState, "state", "pan, tilt, speeds, moving, at_limit")
       .resource("ptu:${backend}:${device}")
-      .choice("backend", "sim", {"sim"}, "device back-end: sim (the simulated robot)");
+      .choice("backend", "sim", {"sim", "serial"},
+              "device back-end: sim (the simulated robot) or serial (a PTU-D46 on a serial line)");
   sim_backend_params(b);
   return b.text("device", "", "serial back-end: the PTU's serial port, e.g. /dev/ttyUSB0")
+      .integer("baud", 9600, 1200, 115200, "serial back-end: line speed (the unit's factory setting is 9600)")
+      .number("timeout", 0.5, 0.01, 10, "serial back-end: seconds to wait for a reply before ptu.timeout")
+      .path("robot", "", "serial back-end: robot description with the PTU's axis limits (graphs/robots/*.json)")
       .number("rate", 20, 0.1, 1000, "state messages per second")
       .param({"pan_limits", ParamType::any_json, json::array(), {}, {}, {},
               "[min, max] pan (rad) inside the device's range; [] = the device's range"})
@@ -47,13 +53,39 @@ NodeSpec Ptu::spec() {
       .event("ptu.limit", {"axis", "requested", "limit"}, "a command asked beyond a position limit (clamped)");
 }
 
+namespace {
+
+std::unique_ptr<PtuDevice> make_device(const Params& p, double rate) {
+  if (p.get<std::string>("backend") == "sim") return sim::make_sim_ptu(sim_world(p));
+  SerialPtuOptions o;
+  o.device = p.get<std::string>("device");
+  if (o.device.empty()) throw ConfigError("backend serial needs `device`, the PTU's serial port (e.g. /dev/ttyUSB0)");
+  auto robot_file = p.get<std::string>("robot");
+  if (robot_file.empty())
+    throw ConfigError("backend serial needs `robot`, a robot description with the PTU's limits (graphs/robots/b21.json)");
+  RobotDescription robot;
+  if (Diagnostics d = load_robot_description(robot_file, robot); !d.empty()) {
+    std::string msg = "robot description " + robot_file + " has errors:";
+    for (const auto& e : d) msg += "\n  " + format(e);
+    throw ConfigError(msg);
+  }
+  o.baud = p.get<int>("baud");
+  o.reply_timeout = p.get<double>("timeout");
+  o.poll_period = std::min(0.05, 1.0 / rate);  // a state message never repeats a stale poll
+  o.pan = robot.pan;
+  o.tilt = robot.tilt;
+  return make_serial_ptu(o);
+}
+
+}  // namespace
+
 void Ptu::configure(const Params& p) {
-  device_ = sim::make_sim_ptu(sim_world(p));
+  rate_ = p.get<double>("rate");
+  device_ = make_device(p, rate_);
   auto [pl, ph] = range_param(p, "pan_limits", device_->pan_limits());
   auto [tl, th] = range_param(p, "tilt_limits", device_->tilt_limits());
   pan_ = {pl, ph};
   tilt_ = {tl, th};
-  rate_ = p.get<double>("rate");
   max_speed_ = p.get<double>("max_speed");
   tolerance_ = p.get<double>("tolerance");
   last_cmd_ = {};

@@ -1,4 +1,4 @@
-// hw.ptu, hw.base and hw.laser with the sim back-end: through the node harness (commands, limits,
+// hw.ptu, hw.base and hw.laser with the sim back-end: through the node harness (configuration,
 // caps, stalls, scans) and in the deterministic runtime (command deadlines and emergency stop).
 #include <gtest/gtest.h>
 
@@ -45,54 +45,7 @@ void run(NodeHarness& h, int n, double dt) {
 
 using PtuNodeTest = WorldFixture;
 
-TEST_F(PtuNodeTest, AnAbsoluteCommandIsReachedOnceAndTheStateShowsIt) {
-  use(dark_world());
-  NodeHarness h(hw_registry(), "hw.ptu", with_world({}));
-  h.push("cmd", PtuCmd{PtuCmd::Mode::absolute, 0.3, -0.2});
-  run(h, 60, 0.05);
-  const PtuState* s = h.out<PtuState>("state");
-  ASSERT_TRUE(s);
-  EXPECT_NEAR(s->pan, 0.3, 0.005);
-  EXPECT_NEAR(s->tilt, -0.2, 0.005);
-  EXPECT_FALSE(s->moving);
-  EXPECT_EQ(count(h.all_events(), "ptu.reached"), 1);  // the latest input re-reads the command: applied once
-  EXPECT_EQ(count(h.all_events(), "ptu.limit"), 0);
-}
-
-TEST_F(PtuNodeTest, ACommandBeyondTheLimitsIsClampedAndReported) {
-  use(dark_world());
-  NodeHarness h(hw_registry(), "hw.ptu", with_world({{"pan_limits", {-0.5, 0.5}}}));
-  h.push("cmd", PtuCmd{PtuCmd::Mode::absolute, 2.0, 0});
-  run(h, 1, 0.05);
-  ASSERT_EQ(count(h.events(), "ptu.limit"), 1);
-  const Event& e = h.events().front();
-  EXPECT_EQ(e.payload["axis"], "pan");
-  EXPECT_DOUBLE_EQ(e.payload["requested"].get<double>(), 2.0);
-  EXPECT_DOUBLE_EQ(e.payload["limit"].get<double>(), 0.5);
-  run(h, 60, 0.05);
-  EXPECT_NEAR(h.out<PtuState>("state")->pan, 0.5, 0.005);
-}
-
-TEST_F(PtuNodeTest, RelativeCommandsAddUpFromTheLastTarget) {
-  use(dark_world());
-  NodeHarness h(hw_registry(), "hw.ptu", with_world({}));
-  h.push("cmd", PtuCmd{PtuCmd::Mode::relative, 0.1, 0});
-  run(h, 1, 0.05);
-  h.push("cmd", PtuCmd{PtuCmd::Mode::relative, 0.1, -0.05});  // before the first has finished
-  run(h, 60, 0.05);
-  EXPECT_NEAR(h.out<PtuState>("state")->pan, 0.2, 0.005);
-  EXPECT_NEAR(h.out<PtuState>("state")->tilt, -0.05, 0.005);
-}
-
-TEST_F(PtuNodeTest, VelocityCommandsAreCappedByMaxSpeed) {
-  use(dark_world());
-  NodeHarness h(hw_registry(), "hw.ptu", with_world({{"max_speed", 0.2}}));
-  h.push("cmd", PtuCmd{PtuCmd::Mode::velocity, 5.0, 0});
-  run(h, 10, 0.05);
-  const PtuState* s = h.out<PtuState>("state");
-  EXPECT_NEAR(s->pan_speed, 0.2, 1e-6);
-  EXPECT_NEAR(s->pan, 0.2 * 0.5, 0.02);  // 0.5 s at 0.2 rad/s, less the acceleration ramp
-}
+// The PTU behaviour tests for both back-ends are in ptu_node_test.cpp.
 
 TEST_F(PtuNodeTest, LimitsOutsideTheDevicesRangeAreAConfigurationError) {
   use(dark_world());
