@@ -11,25 +11,22 @@ include(CMakePackageConfigHelpers)
 
 set(FOVEA_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/fovea)
 
-# Consumers see fovea::engine, fovea::operators and fovea::fovea (the CLI), the same names as the
-# ALIAS targets inside this build.
+# Consumers see fovea::engine, fovea::operators, fovea::hw (device nodes, back-ends, the
+# simulator) and fovea::fovea (the CLI), the same names as the ALIAS targets inside this build.
 set_target_properties(fovea_engine PROPERTIES EXPORT_NAME engine)
 set_target_properties(fovea_operators PROPERTIES EXPORT_NAME operators)
+set_target_properties(fovea_hw PROPERTIES EXPORT_NAME hw)
 set_target_properties(fovea PROPERTIES EXPORT_NAME fovea)
 
-install(TARGETS fovea_engine fovea_operators fovea
+install(TARGETS fovea_engine fovea_operators fovea_hw fovea
   EXPORT foveaTargets
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
-# The CLI needs libfovea_hw at run time. It is not exported yet: its headers use Eigen, which the
-# package would then have to find for consumers; the hw.* device nodes' issue exports it.
-install(TARGETS fovea_hw LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-
 # Headers keep their repository paths under include/fovea/ ("engine/graph.hpp"), which is the
 # INSTALL_INTERFACE include directory of fovea_engine.
-foreach(dir engine operators)
+foreach(dir engine operators hw)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/
     DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fovea/${dir}
     FILES_MATCHING PATTERN "*.hpp")
