@@ -50,7 +50,13 @@ NodeSpec Ptu::spec() {
       .number("max_speed", 0, 0, 100, "cap on velocity commands (rad/s); 0 = the device's speed limits")
       .number("tolerance", 0.005, 1e-6, 1, "how close to the target counts as reached (rad)")
       .event("ptu.reached", {"pan", "tilt"}, "the last position command has completed")
-      .event("ptu.limit", {"axis", "requested", "limit"}, "a command asked beyond a position limit (clamped)");
+      .event("ptu.limit", {"axis", "requested", "limit"},
+             "a command asked beyond a position limit (clamped); from the serial unit's own `!P`/`!T`: {axis, device}")
+      .event("ptu.connected", {"device", "firmware", "pan_resolution_arcsec", "tilt_resolution_arcsec"},
+             "serial back-end: the unit answered the set-up")
+      .event("ptu.error", {"device", "command", "message"}, "serial back-end: the unit refused a command (`!`)")
+      .event("ptu.timeout", {"device", "command", "timeout"}, "serial back-end: no reply in time (once per outage)")
+      .event("ptu.garbage", {"device", "bytes", "length", "reason"}, "serial back-end: bytes that are no reply");
 }
 
 namespace {

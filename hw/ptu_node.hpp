@@ -18,7 +18,8 @@
 // Events:   ptu.reached {pan, tilt}  the last position command has completed
 //           ptu.limit {axis, requested, limit}  a command asked beyond a limit (clamped), or
 //                the device reported an axis-limit hit
-//           ptu.error / ptu.timeout / ptu.garbage  from the serial back-end (docs/ptu-serial.md)
+//           ptu.connected / ptu.error / ptu.timeout / ptu.garbage  from the serial back-end
+//                (docs/ptu-serial.md); the unit's own `!P`/`!T` arrive as ptu.limit {axis, device}
 //
 // A command is applied once, in the wave it arrives; relative commands are turned into absolute
 // targets from the state at that moment, so every back-end sees checked, clamped targets.

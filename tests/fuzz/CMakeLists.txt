@@ -21,3 +21,5 @@ endfunction()
 
 fovea_fuzz_target(fuzz_graph_loader)
 fovea_fuzz_target(fuzz_control_request)
+fovea_fuzz_target(fuzz_ptu_reply)
+target_link_libraries(fuzz_ptu_reply PRIVATE fovea_hw)
