@@ -47,6 +47,14 @@ json to_json(const Scan& s) {
           {"range_max", s.range_max}, {"ranges", ranges}};
 }
 
+json to_json(const Goal& g) {
+  json j = g.kind == Goal::Kind::relative ? json{{"kind", "relative"}, {"heading", g.heading}, {"distance", g.distance}}
+                                          : json{{"kind", "point"}, {"x", g.x}, {"y", g.y}};
+  if (g.keep_distance) j["keep_distance"] = *g.keep_distance;
+  if (g.max_speed) j["max_speed"] = *g.max_speed;
+  return j;
+}
+
 namespace {
 
 template <class T>
@@ -105,7 +113,6 @@ const PortType kObjects{"objects", any_json, "classified objects"};
 const PortType kTrack{"track", any_json, "a tracked target"};
 const PortType kHeading{"heading", any_json, "a direction (rad)"};
 const PortType kDistance{"distance", any_json, "a distance (m)"};
-const PortType kGoal{"goal", any_json, "motion goal"};
 
 // The robot's state and command types (the simulated and real devices, hw/).
 const PortType kPtuState{"ptu_state", typed_json<PtuState>, "PTU pan/tilt (rad) and speeds (rad/s)"};
@@ -113,6 +120,8 @@ const PortType kPtuCmd{"ptu_cmd", typed_json<PtuCmd>, "PTU command: absolute, re
 const PortType kBasePose{"base_pose", typed_json<BasePose>, "base pose x, y (m), heading (rad), v, w"};
 const PortType kTwist{"twist", typed_json<Twist>, "velocity command v (m/s), w (rad/s)"};
 const PortType kScan{"scan", typed_json<Scan>, "planar laser scan, ranges in m"};
+const PortType kGoal{"goal", typed_json<Goal>,
+                     "motion goal: heading (rad) + distance (m) relative to the robot, or a point x, y (m) in odom"};
 
 }  // namespace
 
@@ -127,6 +136,7 @@ const PortType& PortTraits<PtuCmd>::type() { return kPtuCmd; }
 const PortType& PortTraits<BasePose>::type() { return kBasePose; }
 const PortType& PortTraits<Twist>::type() { return kTwist; }
 const PortType& PortTraits<Scan>::type() { return kScan; }
+const PortType& PortTraits<Goal>::type() { return kGoal; }
 
 const std::vector<const PortType*>& all_port_types() {
   static const std::vector<const PortType*> all{&kImage,   &kMask,     &kBlobs,   &kObjects,

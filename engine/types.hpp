@@ -3,6 +3,7 @@
 // when a graph is loaded, and one JSON form used by io.jsonl_sink and golden tests (DESIGN §13).
 
 #include <array>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -100,6 +101,22 @@ struct Scan {
 };
 json to_json(const Scan& s);
 
+// `goal`: where motion.control drives the base (docs/motion-control.md). `relative`: a direction
+// (rad, > 0 left of the robot's heading) and a distance (m), both from the robot's pose at the
+// packet's capture (its wave's base pose; else the odometry when motion control first reads it);
+// `point`: x, y in the odometry frame (m). keep_distance stops that far short of the goal (person
+// following: keep a set distance); max_speed caps the forward speed (m/s). Absent: the node's own.
+struct Goal {
+  enum class Kind { relative, point };
+  Kind kind = Kind::relative;
+  double heading = 0, distance = 0;  // relative
+  double x = 0, y = 0;               // point
+  std::optional<double> keep_distance, max_speed;
+};
+// {"kind": "relative", "heading", "distance"} or {"kind": "point", "x", "y"}, plus
+// "keep_distance" and "max_speed" when set.
+json to_json(const Goal& g);
+
 // A handle to "any packet": used by nodes whose ports accept every type.
 struct AnyPacket {};
 
@@ -119,6 +136,7 @@ FOVEA_PORT_TRAITS(PtuCmd)
 FOVEA_PORT_TRAITS(BasePose)
 FOVEA_PORT_TRAITS(Twist)
 FOVEA_PORT_TRAITS(Scan)
+FOVEA_PORT_TRAITS(Goal)
 #undef FOVEA_PORT_TRAITS
 
 }  // namespace fovea
