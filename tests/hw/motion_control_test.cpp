@@ -72,6 +72,31 @@ TEST(Footprint, BadShapesSayWhatIsWrong) {
   EXPECT_NE(message("\"big\"").find("expected \"robot\""), std::string::npos);
 }
 
+TEST(Trajectory, AdmissibleOnlyWhenItCanBrakeBeforeContact) {
+  Footprint fp = Footprint::circle(0.265);
+  hw::Obstacles wall;
+  for (double y = -2; y <= 2; y += 0.05) wall.add(1.0, y, 0.1);  // 1 m ahead, 0.1 m to keep
+  hw::RolloutLimits lim;                                          // 2 s, react 0.2 s, 0.8 m/s², 2 rad/s²
+  // 0.635 m to go: at 0.9 m/s that is 0.71 s, less than 0.2 s + half of the 1.1 s braking.
+  hw::Rollout fast = hw::roll_out(fp, wall, 0.9, 0, lim);
+  EXPECT_NEAR(fast.hit_time, 0.635 / 0.9, 0.03);
+  EXPECT_FALSE(fast.admissible);
+  hw::Rollout slow = hw::roll_out(fp, wall, 0.4, 0, lim);  // 1.6 s against 0.2 + 0.25 s
+  EXPECT_TRUE(slow.admissible);
+  EXPECT_EQ(slow.clearance, 0);  // it would touch within the horizon
+  EXPECT_NEAR(slow.hit_time, 0.635 / 0.4, 0.13);  // checked every 5 cm
+  EXPECT_LT(slow.end_time, slow.hit_time);        // the end pose is the last one clear of it
+  EXPECT_NEAR(slow.x, 0.4 * slow.end_time, 1e-9);
+  hw::Rollout turn = hw::roll_out(fp, wall, 0, 1.5, lim);  // a circle turns on the spot freely
+  EXPECT_TRUE(turn.admissible);
+  EXPECT_NEAR(turn.clearance, 0.5, 1e-9);  // capped
+  // A point already inside the clearance: moving away is allowed, coming closer is not.
+  hw::Obstacles near;
+  near.add(0.3, 0, fp.distance({0.3, 0}));  // 3.5 cm from the footprint
+  EXPECT_TRUE(hw::roll_out(fp, near, 0, 1.0, lim).admissible);
+  EXPECT_FALSE(hw::roll_out(fp, near, 0.3, 0, lim).admissible);
+}
+
 TEST(DynamicWindow, EmptyScanDrivesStraightToTheGoal) {
   DynamicWindow dw(config());
   dw.set_goal(goal_at(4, 0));
@@ -134,18 +159,39 @@ TEST(DynamicWindow, KeepsTheKeepDistance) {
   EXPECT_EQ(d.cmd.v, 0);
 }
 
-TEST(DynamicWindow, NeverChoosesAnArcIntoAWall) {
-  DynamicWindow dw(config());
-  dw.set_goal(goal_at(6, 0));
-  // A wall of discs across the way 1 m ahead, with a gap well to the left.
-  std::vector<Disc> wall;
-  for (double y = -3; y <= 0.6; y += 0.1) wall.push_back({1.0, y, 0.05});
-  auto d = dw.step(scan_of(wall), moving(0.6), 0);
-  ASSERT_EQ(d.status, MotionStatus::moving);
-  // Whatever it does, holding it for the horizon must brake clear of the wall: here it slows.
-  EXPECT_LT(d.cmd.v, 0.6);
+// Holding (v, w) for one control period and then braking as hard as the base can along the
+// same arc: the least distance between the footprint and the discs on the way (an independent
+// check of the planner's admissibility rule).
+double braking_clearance(const Twist& cmd, const std::vector<Disc>& discs, double period = 0.2) {
+  const double a = 0.8, alpha = 2.0, r = 0.265;
+  double stop = std::max(cmd.v / a, std::abs(cmd.w) / alpha), worst = INFINITY;
+  for (double t = 0; t <= period + stop + 1e-9; t += 0.005) {
+    // Arc length (and turn) covered: full speed, then a linear fall to zero over `stop`.
+    double b = std::min(std::max(t - period, 0.0), stop);
+    double f = period + (stop > 0 ? b - b * b / (2 * stop) : 0);
+    double s = cmd.v * std::min(t, period) + (t > period ? cmd.v * (f - period) : 0);
+    double th = cmd.w * std::min(t, period) + (t > period ? cmd.w * (f - period) : 0);
+    double x = std::abs(cmd.w) > 1e-9 ? s / th * std::sin(th) : s, y = std::abs(cmd.w) > 1e-9 ? s / th * (1 - std::cos(th)) : 0;
+    for (const auto& d : discs) worst = std::min(worst, std::hypot(d.x - x, d.y - y) - d.r - r);
+  }
+  return worst;
 }
 
+TEST(DynamicWindow, AlwaysKeepsRoomToBrakeBeforeAWall) {
+  // A wall across the way 0.92 m ahead, no gap near: whatever the robot does at speed, it must be
+  // able to stop clear of it. Holding 0.9 m/s it would not (0.18 m of reaction, 0.51 m of braking).
+  std::vector<Disc> wall;
+  for (double y = -3; y <= 3; y += 0.05) wall.push_back({0.95, y, 0.03});
+  ASSERT_LT(braking_clearance({0.9, 0}, wall), 0);
+  for (double v : {0.3, 0.6, 0.9}) {
+    DynamicWindow dw(config());
+    dw.set_goal(goal_at(6, 0.5));
+    auto d = dw.step(scan_of(wall), moving(v), 0);
+    ASSERT_EQ(d.status, MotionStatus::moving) << v;
+    EXPECT_LE(d.cmd.v, v) << "it does not speed up towards the wall";
+    EXPECT_GT(braking_clearance(d.cmd, wall), 0.05) << "v " << d.cmd.v << " w " << d.cmd.w;
+  }
+}
 
 // ---- the goal type's JSON form ----------------------------------------------------------------
 
