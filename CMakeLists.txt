@@ -63,10 +63,12 @@ pkg_check_modules(ESPEAK_NG REQUIRED IMPORTED_TARGET espeak-ng)
 target_link_libraries(fovea_hw PUBLIC fovea_engine Eigen3::Eigen
   PRIVATE opencv_imgproc opencv_calib3d PkgConfig::ESPEAK_NG)
 fovea_warnings(fovea_hw)
-# The per-pixel renderer and ray intersections are optimised in every build type: unoptimised
-# Eigen makes a Debug or ASan frame take seconds, and the hw tests render hundreds of frames.
+# The per-pixel renderer, the ray intersections and motion control's grid search and arcs are
+# optimised in every build type: unoptimised Eigen makes a Debug or ASan frame take seconds, and
+# the hw tests render hundreds of frames and plan thousands of arcs.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  set_source_files_properties(hw/sim/renderer.cpp hw/sim/scene.cpp PROPERTIES COMPILE_OPTIONS "-O2")
+  set_source_files_properties(hw/sim/renderer.cpp hw/sim/scene.cpp hw/motion/nav_grid.cpp hw/motion/trajectory.cpp
+    PROPERTIES COMPILE_OPTIONS "-O2")
 endif()
 
 # ---- fovea CLI ----
