@@ -5,8 +5,8 @@
 #include <random>
 
 #include <opencv2/calib3d.hpp>
-#include <opencv2/imgproc.hpp>
 
+#include "hw/sim/motion_blur.hpp"
 #include "hw/sim/raster.hpp"
 #include "hw/sim/shading.hpp"
 
@@ -156,14 +156,14 @@ cv::Mat Renderer::render(const Scene& scene, const CameraModel& cam, const Eigen
     }
     centre_depth_ = std::isfinite(t) ? t : 10.0;
   }
-  Eigen::Vector2d blur = Eigen::Vector2d::Zero();
+  Eigen::Vector2d motion = Eigen::Vector2d::Zero();  // of the centre pixel over the exposure
   if (settings.exposure > 0 && settings.pose_after_exposure) {
     const Eigen::Vector2f r = cam.ray(W / 2, H / 2);
     Eigen::Vector3d pw = camera_in_world * (Eigen::Vector3d(r.x(), r.y(), 1) * centre_depth_);
     Eigen::Vector3d pc = settings.pose_after_exposure->inverse() * pw;
-    if (pc.z() > kNear) blur = cam.to_pixel(pc.x() / pc.z(), pc.y() / pc.z()) - cam.to_pixel(r.x(), r.y());
+    if (pc.z() > kNear) motion = cam.to_pixel(pc.x() / pc.z(), pc.y() / pc.z()) - cam.to_pixel(r.x(), r.y());
   }
-  const bool blurred = blur.norm() >= 0.5;
+  const bool blurred = motion.norm() >= 0.5;
   const size_t noise_offset = static_cast<size_t>(settings.noise_seed % kNoiseTable);
   const float noise_scale = static_cast<float>(settings.noise / 32.0);
 
@@ -191,13 +191,7 @@ cv::Mat Renderer::render(const Scene& scene, const CameraModel& cam, const Eigen
       std::min(block_rows, 12));
 
   if (blurred) {
-    double len = blur.norm();
-    int k = 2 * static_cast<int>(std::ceil(std::min(len, 60.0) / 2)) + 1;
-    cv::Mat kernel = cv::Mat::zeros(k, k, CV_32F);
-    cv::Point2d c(k / 2, k / 2), half = cv::Point2d(blur.x(), blur.y()) * (std::min(len, 60.0) / len / 2);
-    cv::line(kernel, c - half, c + half, cv::Scalar(1), 1, cv::LINE_AA);
-    kernel /= cv::sum(kernel)[0];
-    cv::filter2D(img, img, -1, kernel, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
+    img = blur::blurred(img, blur::line_taps(motion));
     if (noise_scale > 0) {
       cv::parallel_for_(cv::Range(0, H), [&](const cv::Range& rows) {
         std::vector<int8_t> noise_bytes;
