@@ -43,18 +43,17 @@ void trace_planes(const V3& o, const V3& d, float ceiling, float& t, int& id) {
   if (t < kNear) t = INFINITY, id = kSky;  // camera under the floor or above the ceiling
 }
 
-// The noise samples of row `row`'s bytes: a window of the table, wrapped at its end.
-void noise_row(size_t offset, int row, int width, std::vector<int8_t>& out) {
+// The noise samples of row `row`'s bytes: a window of the table, copied into `wrapped` only
+// where it runs past the table's end.
+const int8_t* noise_row(size_t offset, int row, int width, std::vector<int8_t>& wrapped) {
   const auto& table = noise_table();
-  const size_t n = static_cast<size_t>(width) * 3;
-  out.resize(n);
-  size_t start = (offset + static_cast<size_t>(row) * n) % kNoiseTable;
-  for (size_t done = 0; done < n;) {
-    const size_t k = std::min(n - done, kNoiseTable - start);
-    std::copy_n(table.data() + start, k, out.data() + done);
-    done += k;
-    start = 0;
-  }
+  const size_t n = static_cast<size_t>(width) * 3, start = (offset + static_cast<size_t>(row) * n) % kNoiseTable;
+  if (start + n <= kNoiseTable) return table.data() + start;
+  wrapped.resize(n);
+  std::copy(table.begin() + static_cast<std::ptrdiff_t>(start), table.end(), wrapped.begin());
+  std::copy_n(table.begin(), n - (kNoiseTable - start),
+              wrapped.begin() + static_cast<std::ptrdiff_t>(kNoiseTable - start));
+  return wrapped.data();
 }
 
 }  // namespace
@@ -181,11 +180,10 @@ cv::Mat Renderer::render(const Scene& scene, const CameraModel& cam, const Eigen
           const int r0 = br * shading::kBlock, r1 = std::min(H, r0 + shading::kBlock);
           raster::trace_band(view, surfaces, cam, o.z(), scene.ceiling_height, r0, r1, band.rows(), here);
           band.shade(r0, r1);
-          for (int row = r0; row < r1; ++row) {
-            if (noise_now) noise_row(noise_offset, row, W, noise_bytes);
-            shading::colour_to_bytes(band.colour(row), noise_now ? noise_bytes.data() : nullptr, noise_scale,
+          for (int row = r0; row < r1; ++row)
+            shading::colour_to_bytes(band.colour(row),
+                                     noise_now ? noise_row(noise_offset, row, W, noise_bytes) : nullptr, noise_scale,
                                      img.ptr<uint8_t>(row), 3 * W);
-          }
         }
       },
       std::min(block_rows, 12));
@@ -196,8 +194,7 @@ cv::Mat Renderer::render(const Scene& scene, const CameraModel& cam, const Eigen
       cv::parallel_for_(cv::Range(0, H), [&](const cv::Range& rows) {
         std::vector<int8_t> noise_bytes;
         for (int row = rows.start; row < rows.end; ++row) {
-          noise_row(noise_offset, row, W, noise_bytes);
-          shading::add_noise(noise_bytes.data(), noise_scale, img.ptr<uint8_t>(row), 3 * W);
+          shading::add_noise(noise_row(noise_offset, row, W, noise_bytes), noise_scale, img.ptr<uint8_t>(row), 3 * W);
         }
       });
     }

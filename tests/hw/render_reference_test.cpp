@@ -167,5 +167,30 @@ TEST(RenderReference, SameBytesAtOneAndTwoThreads) {
   }
 }
 
+// Sensor noise is a window of a fixed table of N(0, 1) samples: on an even grey it has the
+// settings' σ and no bias, also when the window runs past the end of the table (seed near its size).
+TEST(RenderReference, NoiseHasTheSettingsSigmaAcrossTheTableEnd) {
+  sim::Scenario s = scenario_from(dark_world(R"(, "ptu": {"pan": 0, "tilt": 0})"));
+  sim::World world(s);
+  const Eigen::Isometry3d pose = world.camera_pose(world.robot_at(0), 0);
+  sim::Scene scene = world.scene_at(0);
+  const Eigen::Vector3d c = pose.translation();
+  sim::Primitive wall = sim::make_box({c.x() + 1, c.y(), c.z()}, {0.1, 20, 20}, 0, sim::Color(0.5, 0.5, 0.5));
+  wall.emissive = true;
+  scene.prims.push_back(wall);
+  sim::CameraModel cam(small_camera(s.robot.left, 320, 240));
+  sim::Renderer renderer;
+  for (uint64_t seed : {uint64_t{7}, uint64_t{1000003 - 20000}}) {
+    sim::RenderSettings rs;
+    rs.noise = 4;
+    rs.noise_seed = seed;
+    cv::Mat img = renderer.render(scene, cam, pose, rs);
+    cv::Scalar mean, sigma;
+    cv::meanStdDev(img.reshape(1), mean, sigma);
+    EXPECT_NEAR(mean[0], 127.5, 0.2) << "seed " << seed;
+    EXPECT_NEAR(sigma[0], 4, 0.2) << "seed " << seed;
+  }
+}
+
 }  // namespace
 }  // namespace fovea::testing
