@@ -170,15 +170,19 @@ TEST(RenderReference, SameBytesAtOneAndTwoThreads) {
 // Sensor noise is a window of a fixed table of N(0, 1) samples: on an even grey it has the
 // settings' σ and no bias, also when the window runs past the end of the table (seed near its size).
 TEST(RenderReference, NoiseHasTheSettingsSigmaAcrossTheTableEnd) {
-  sim::Scenario s = scenario_from(dark_world(R"(, "ptu": {"pan": 0, "tilt": 0})"));
-  sim::World world(s);
-  const Eigen::Isometry3d pose = world.camera_pose(world.robot_at(0), 0);
-  sim::Scene scene = world.scene_at(0);
-  const Eigen::Vector3d c = pose.translation();
-  sim::Primitive wall = sim::make_box({c.x() + 1, c.y(), c.z()}, {0.1, 20, 20}, 0, sim::Color(0.5, 0.5, 0.5));
+  sim::Scene scene;  // black floor and ceiling, no light: only the glowing wall shows
+  scene.floor = scene.ceiling = sim::Color::Zero();
+  scene.ambient = 0;
+  sim::Primitive wall = sim::make_box({1, 0, 1}, {0.1, 20, 20}, 0, sim::Color(0.5, 0.5, 0.5));
   wall.emissive = true;
   scene.prims.push_back(wall);
-  sim::CameraModel cam(small_camera(s.robot.left, 320, 240));
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // at 1 m height, optical axis along +x
+  pose.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  pose.translation() = Eigen::Vector3d(0, 0, 1);
+  hw::CameraIntrinsics intrinsics;
+  intrinsics.width = 320, intrinsics.height = 240;
+  intrinsics.K = cv::Matx33d(270, 0, 159.5, 0, 270, 119.5, 0, 0, 1);
+  sim::CameraModel cam(intrinsics);
   sim::Renderer renderer;
   for (uint64_t seed : {uint64_t{7}, uint64_t{1000003 - 20000}}) {
     sim::RenderSettings rs;
