@@ -19,3 +19,8 @@ foreach(name bench_rewire bench_control)
   target_link_libraries(${name} PRIVATE opencv_videoio)
   target_compile_definitions(${name} PRIVATE FOVEA_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 endforeach()
+
+# The simulated camera's renderer (issue 4); its scenarios come from graphs/scenarios/.
+fovea_benchmark(bench_render)
+target_link_libraries(bench_render PRIVATE fovea_hw)
+target_compile_definitions(bench_render PRIVATE FOVEA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
