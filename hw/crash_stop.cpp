@@ -25,7 +25,16 @@ std::array<Slot, 32> g_slots;
 constexpr std::array<int, 5> kSignals{SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT};
 struct sigaction g_previous[NSIG];
 
+std::atomic<bool> g_fired{false};  // lock-free, so async-signal-safe
+
 void on_crash(int sig) {
+  if (g_fired.exchange(true)) {
+    // Re-entered: a sanitizer that keeps its own handler in front of ours may route the raised
+    // signal back here. The stops went out already; die the default way.
+    signal(sig, SIG_DFL);
+    raise(sig);
+    return;
+  }
   for (auto& s : g_slots) {
     int fd = s.fd.load(std::memory_order_acquire);
     if (fd < 0) continue;
