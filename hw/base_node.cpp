@@ -73,11 +73,15 @@ void Base::activate() {
   stalled_ = false;
 }
 
-void Base::send(const Twist& out, double t, const char* why) {
+void Base::send(const Twist& out, double t) {
   device_->command(out, t);
-  if (journal_ && (out.v != sent_.v || out.w != sent_.w || std::strcmp(why, "cmd") != 0))
-    std::fprintf(journal_, "{\"t\":%.6f,\"v\":%.6g,\"w\":%.6g,\"why\":\"%s\"}\n", t, out.v, out.w, why);
+  if (out.v != sent_.v || out.w != sent_.w) journal(t, out, "cmd");  // a re-sent command is no news
   sent_ = out;
+}
+
+void Base::journal(double t, const Twist& told, const char* why) {
+  if (journal_)
+    std::fprintf(journal_, "{\"t\":%.6f,\"v\":%.6g,\"w\":%.6g,\"why\":\"%s\"}\n", t, told.v, told.w, why);
 }
 
 void Base::process(Context& ctx) {
@@ -94,7 +98,7 @@ void Base::process(Context& ctx) {
   double dt = last_t_ < 0 ? 1.0 / rate_ : std::max(0.0, t - last_t_);
   last_t_ = t;
   Twist out{toward(sent_.v, want_.v, caps_.max_acc * dt), toward(sent_.w, want_.w, caps_.max_alpha * dt)};
-  if (fresh || out.v != sent_.v || out.w != sent_.w) send(out, t, "cmd");
+  if (fresh || out.v != sent_.v || out.w != sent_.w) send(out, t);
 
   BasePose odom = device_->odometry(t);
   const bool commanded = std::abs(sent_.v) > 0.02 || std::abs(sent_.w) > 0.05;
@@ -118,9 +122,7 @@ void Base::safe_action(std::string_view reason) {
   want_ = {};
   device_->stop(t);
   // `reason` is "estop" or the name of the input whose deadline passed.
-  if (journal_)
-    std::fprintf(journal_, "{\"t\":%.6f,\"v\":0,\"w\":0,\"why\":\"%s\"}\n", t,
-                 reason == "estop" ? "estop" : "deadline");
+  journal(t, {}, reason == "estop" ? "estop" : "deadline");
   sent_ = {};  // (last_cmd_ stays: the stale command in the latest slot must not restart the base)
 }
 
@@ -128,7 +130,7 @@ void Base::finalize() {
   if (device_) {
     double t = env().clock->now();
     device_->stop(t);
-    if (journal_) std::fprintf(journal_, "{\"t\":%.6f,\"v\":0,\"w\":0,\"why\":\"shutdown\"}\n", t);
+    journal(t, {}, "shutdown");
   }
   close_journal();
   device_.reset();

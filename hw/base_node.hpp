@@ -45,7 +45,9 @@ class Base final : public Node {
   double period() const override { return 1.0 / rate_; }
 
  private:
-  void send(const Twist& out, double t, const char* why);
+  void send(const Twist& out, double t);
+  // One JSON line of the command journal (when there is one): what the device was told, and why.
+  void journal(double t, const Twist& told, const char* why);
   void close_journal();
   std::unique_ptr<BaseDevice> device_;
   BaseLimits caps_;
