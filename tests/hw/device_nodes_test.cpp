@@ -31,9 +31,6 @@ class WorldFixture : public ::testing::Test {
   std::shared_ptr<sim::World> world_;
 };
 
-int count(const std::vector<Event>& events, const std::string& name) {
-  return static_cast<int>(std::count_if(events.begin(), events.end(), [&](const Event& e) { return e.name == name; }));
-}
 
 // Steps a source node `n` waves of `dt` each.
 void run(NodeHarness& h, int n, double dt) {
@@ -103,7 +100,7 @@ TEST_F(BaseNodeTest, DrivingIntoAWallIsReportedAsStalledOnce) {
   NodeHarness h(hw_registry(), "hw.base", with_world({{"stall_time", 0.5}}));
   h.push("cmd", Twist{0.3, 0});
   run(h, 120, 0.05);  // 6 s: reaches the wall after ~2.5 s, then pushes against it
-  EXPECT_EQ(count(h.all_events(), "base.stalled"), 1);
+  EXPECT_EQ(count_events(h.all_events(), "base.stalled"), 1);
   auto world_events = world_->take_device_events();  // the world's own account
   EXPECT_TRUE(std::any_of(world_events.begin(), world_events.end(), [](const auto& e) { return e.name == "sim.collision"; }));
   EXPECT_LT(h.out<BasePose>("odom")->x, 1.0 - 0.2);      // the footprint stops it short of the wall
@@ -223,14 +220,14 @@ TEST_F(DeadlineTest, EmergencyStopStopsBaseAndPtuAtOnce) {
     }
   });
   ASSERT_GE(pressed, 0);
-  ASSERT_EQ(count(rec.events, "engine.estop"), 1);
+  ASSERT_EQ(count_events(rec.events, "engine.estop"), 1);
   for (const auto& e : rec.events)
     if (e.name == "engine.estop") {
       std::vector<std::string> nodes = e.payload["nodes"].get<std::vector<std::string>>();
       std::sort(nodes.begin(), nodes.end());
       EXPECT_EQ(nodes, (std::vector<std::string>{"base", "ptu"}));
     }
-  EXPECT_EQ(count(rec.events, "command.timeout"), 0) << "estop is not a missed deadline";
+  EXPECT_EQ(count_events(rec.events, "command.timeout"), 0) << "estop is not a missed deadline";
   // From the press on the base only brakes (at its deceleration limit) and stands still in time.
   const double decel = world_->robot().base.max_acc;
   double v_at_press = -1, prev = 0;

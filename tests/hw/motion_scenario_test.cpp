@@ -130,20 +130,15 @@ NodeRun run_node(sim::World& world, json params, double seconds,
   return run;
 }
 
-int count(const std::vector<Event>& events, const std::string& name) {
-  int n = 0;
-  for (const auto& e : events) n += e.name == name;
-  return n;
-}
 
 const json kThroughTheDoor = {{"kind", "point"}, {"x", 8.0}, {"y", 2.0}};
 
 TEST(MotionScenario, TheB21PassesTheDoor) {
   sim::World world(load("motion_door.json"));
   NodeRun run = run_node(world, {{"goal", kThroughTheDoor}}, 40);
-  ASSERT_EQ(count(run.events, "goal.reached"), 1) << "after " << run.loop.end_time << " s";
-  EXPECT_EQ(count(run.events, "motion.no_path"), 0);
-  EXPECT_EQ(count(run.events, "motion.blocked"), 0);
+  ASSERT_EQ(count_events(run.events, "goal.reached"), 1) << "after " << run.loop.end_time << " s";
+  EXPECT_EQ(count_events(run.events, "motion.no_path"), 0);
+  EXPECT_EQ(count_events(run.events, "motion.blocked"), 0);
   EXPECT_TRUE(run.loop.collisions.empty());
   const Event& reached = run.events.back();
   EXPECT_NEAR(reached.payload["x"].get<double>(), 8, 1e-9);
@@ -159,8 +154,8 @@ TEST(MotionScenario, CarryingAPaletteTheSameDoorHasNoPath) {
   NodeRun run = run_node(world, {{"goal", kThroughTheDoor}}, 40, [&](NodeHarness& h, double t) {
     if (std::abs(t - 1.0) < 1e-9) h.set_param("footprint", palette);
   });
-  ASSERT_EQ(count(run.events, "motion.no_path"), 1) << "after " << run.loop.end_time << " s";
-  EXPECT_EQ(count(run.events, "goal.reached"), 0);
+  ASSERT_EQ(count_events(run.events, "motion.no_path"), 1) << "after " << run.loop.end_time << " s";
+  EXPECT_EQ(count_events(run.events, "goal.reached"), 0);
   EXPECT_EQ(run.events.back().payload["reason"], "no way in the map");
   EXPECT_TRUE(run.loop.collisions.empty());
   for (const auto& p : run.loop.path) EXPECT_LT(p.x, 5 - 0.3);
@@ -195,7 +190,7 @@ TEST(MotionScenario, FollowsAPersonAtTheKeepDistance) {
   EXPECT_GT(nearest, 0.85);  // never much nearer than the keep distance
   ASSERT_FALSE(events.empty());
   EXPECT_EQ(events.back().name, "goal.reached");
-  EXPECT_EQ(count(events, "motion.no_path"), 0);
+  EXPECT_EQ(count_events(events, "motion.no_path"), 0);
   // Anna stopped at (8, 1.5) at t = 11 s; the robot stands 1 m short of her.
   const BasePose& end = loop.path.back();
   EXPECT_NEAR(std::hypot(8 - end.x, 1.5 - end.y), 1.0, 0.15);

@@ -11,9 +11,6 @@
 namespace fovea::testing {
 namespace {
 
-int count(const std::vector<Event>& events, const std::string& name) {
-  return static_cast<int>(std::count_if(events.begin(), events.end(), [&](const Event& e) { return e.name == name; }));
-}
 
 class PtuNodeTest : public ::testing::TestWithParam<std::string> {
  protected:
@@ -60,7 +57,7 @@ class PtuNodeTest : public ::testing::TestWithParam<std::string> {
     for (int i = 0; i < max; ++i) {
       wave();
       if (::testing::Test::HasFatalFailure()) return false;
-      if (count(h_->events(), name) > 0) return true;
+      if (count_events(h_->events(), name) > 0) return true;
     }
     return false;
   }
@@ -83,8 +80,8 @@ TEST_P(PtuNodeTest, AnAbsoluteCommandIsReachedOnceAndTheStateShowsIt) {
   EXPECT_FALSE(state().moving);
   for (int i = 0; i < 5; ++i) wave();
   // The latest input re-reads the same command every wave: it is applied, and reached, once.
-  EXPECT_EQ(count(h.all_events(), "ptu.reached"), 1);
-  EXPECT_EQ(count(h.all_events(), "ptu.limit"), 0);
+  EXPECT_EQ(count_events(h.all_events(), "ptu.reached"), 1);
+  EXPECT_EQ(count_events(h.all_events(), "ptu.limit"), 0);
   if (serial()) {
     EXPECT_NEAR(static_cast<double>(dev_->pan_steps()) * 185.1428 / 3600 * M_PI / 180, 0.3, kTol);
   }
@@ -94,7 +91,7 @@ TEST_P(PtuNodeTest, ACommandBeyondTheLimitsIsClampedAndReported) {
   NodeHarness& h = make({{"pan_limits", {-0.5, 0.5}}});
   h.push("cmd", PtuCmd{PtuCmd::Mode::absolute, 2.0, 0});
   wave();
-  ASSERT_EQ(count(h.events(), "ptu.limit"), 1);
+  ASSERT_EQ(count_events(h.events(), "ptu.limit"), 1);
   const Event& e = *std::find_if(h.events().begin(), h.events().end(), [](const Event& x) { return x.name == "ptu.limit"; });
   EXPECT_EQ(e.payload["axis"], "pan");
   EXPECT_DOUBLE_EQ(e.payload["requested"].get<double>(), 2.0);
@@ -126,7 +123,7 @@ TEST_P(PtuNodeTest, HoldStopsAMoveWhereItIs) {
   for (int i = 0; i < 30; ++i) wave();
   EXPECT_FALSE(state().moving);
   EXPECT_LT(state().pan, 1.2) << "held near where it was, far short of the target";
-  EXPECT_EQ(count(h.all_events(), "ptu.reached"), 0);
+  EXPECT_EQ(count_events(h.all_events(), "ptu.reached"), 0);
   if (serial()) {
     EXPECT_FALSE(dev_->moving());
     if (dev_->moving()) {
