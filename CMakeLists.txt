@@ -71,11 +71,37 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     PROPERTIES COMPILE_OPTIONS "-O2")
 endif()
 
+# ---- fovea_skills: skill runtime (declarations in skills/<server>/*.json, behaviours in graphs/) ----
+file(GLOB_RECURSE FOVEA_SKILL_SOURCES CONFIGURE_DEPENDS skills/*.cpp)
+if(FOVEA_SKILL_SOURCES)
+  add_library(fovea_skills SHARED ${FOVEA_SKILL_SOURCES})
+  add_library(fovea::skills ALIAS fovea_skills)
+  target_link_libraries(fovea_skills PUBLIC fovea_operators fovea_hw fovea_engine PRIVATE spdlog::spdlog)
+  fovea_warnings(fovea_skills)
+endif()
+
+# ---- fovea_sequencer: task nets, agenda interpreter, knowledge base, planner (sequencer/planner/) ----
+file(GLOB_RECURSE FOVEA_SEQUENCER_SOURCES CONFIGURE_DEPENDS sequencer/*.cpp)
+if(FOVEA_SEQUENCER_SOURCES)
+  add_library(fovea_sequencer SHARED ${FOVEA_SEQUENCER_SOURCES})
+  add_library(fovea::sequencer ALIAS fovea_sequencer)
+  target_link_libraries(fovea_sequencer PUBLIC fovea_engine PRIVATE spdlog::spdlog Threads::Threads)
+  if(TARGET fovea_skills)
+    target_link_libraries(fovea_sequencer PUBLIC fovea_skills)
+  endif()
+  fovea_warnings(fovea_sequencer)
+endif()
+
 # ---- fovea CLI ----
 file(GLOB FOVEA_TOOL_SOURCES CONFIGURE_DEPENDS tools/*.cpp)
 add_executable(fovea ${FOVEA_TOOL_SOURCES})
 target_link_libraries(fovea PRIVATE fovea_operators fovea_hw fovea_engine spdlog::spdlog
   opencv_imgproc opencv_imgcodecs)
+foreach(layer fovea_skills fovea_sequencer)
+  if(TARGET ${layer})
+    target_link_libraries(fovea PRIVATE ${layer})
+  endif()
+endforeach()
 find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 target_include_directories(fovea SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
 fovea_warnings(fovea)

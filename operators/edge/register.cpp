@@ -1,0 +1,7 @@
+#include "operators/register.hpp"
+
+namespace fovea {
+
+void register_edge_operators(Registry& /*r*/) {}
+
+}  // namespace fovea
