@@ -46,11 +46,20 @@ target_compile_features(fovea_engine PUBLIC cxx_std_20)  # consumers (plugins) n
 target_compile_definitions(fovea_engine PUBLIC FOVEA_VERSION="${PROJECT_VERSION}")
 fovea_warnings(fovea_engine)
 
+# ---- fovea_robot: the robot description (DESIGN §13) and its strict JSON reader, shared by the
+# simulator (hw/) and the vision operators that need the camera geometry (realsize, pos3d, gaze).
+# A layer between engine and {operators, hw}: the engine stays free of Eigen and camera models.
+file(GLOB FOVEA_ROBOT_SOURCES CONFIGURE_DEPENDS robot/*.cpp)
+add_library(fovea_robot SHARED ${FOVEA_ROBOT_SOURCES})
+add_library(fovea::robot ALIAS fovea_robot)
+target_link_libraries(fovea_robot PUBLIC fovea_engine Eigen3::Eigen opencv_core PRIVATE spdlog::spdlog)
+fovea_warnings(fovea_robot)
+
 # ---- fovea_operators: vision operators, one file pair each ----
 file(GLOB_RECURSE FOVEA_OPERATOR_SOURCES CONFIGURE_DEPENDS operators/*.cpp)
 add_library(fovea_operators SHARED ${FOVEA_OPERATOR_SOURCES})
 add_library(fovea::operators ALIAS fovea_operators)
-target_link_libraries(fovea_operators PUBLIC fovea_engine
+target_link_libraries(fovea_operators PUBLIC fovea_robot fovea_engine
   PRIVATE opencv_imgproc opencv_imgcodecs opencv_videoio spdlog::spdlog)
 fovea_warnings(fovea_operators)
 
@@ -60,7 +69,7 @@ add_library(fovea_hw SHARED ${FOVEA_HW_SOURCES})
 add_library(fovea::hw ALIAS fovea_hw)
 # espeak-ng (hw.speech) ships a pkg-config file, no CMake package.
 pkg_check_modules(ESPEAK_NG REQUIRED IMPORTED_TARGET espeak-ng)
-target_link_libraries(fovea_hw PUBLIC fovea_engine Eigen3::Eigen
+target_link_libraries(fovea_hw PUBLIC fovea_robot fovea_engine Eigen3::Eigen
   PRIVATE opencv_imgproc opencv_calib3d PkgConfig::ESPEAK_NG)
 fovea_warnings(fovea_hw)
 # The per-pixel renderer, the ray intersections and motion control's grid search and arcs are

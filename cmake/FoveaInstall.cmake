@@ -11,14 +11,15 @@ include(CMakePackageConfigHelpers)
 
 set(FOVEA_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/fovea)
 
-# Consumers see fovea::engine, fovea::operators, fovea::hw (device nodes, back-ends, the
+# Consumers see fovea::engine, fovea::robot (robot description), fovea::operators, fovea::hw (device nodes, back-ends, the
 # simulator) and fovea::fovea (the CLI), the same names as the ALIAS targets inside this build.
 set_target_properties(fovea_engine PROPERTIES EXPORT_NAME engine)
 set_target_properties(fovea_operators PROPERTIES EXPORT_NAME operators)
+set_target_properties(fovea_robot PROPERTIES EXPORT_NAME robot)
 set_target_properties(fovea_hw PROPERTIES EXPORT_NAME hw)
 set_target_properties(fovea PROPERTIES EXPORT_NAME fovea)
 
-install(TARGETS fovea_engine fovea_operators fovea_hw fovea
+install(TARGETS fovea_engine fovea_robot fovea_operators fovea_hw fovea
   EXPORT foveaTargets
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
@@ -26,7 +27,7 @@ install(TARGETS fovea_engine fovea_operators fovea_hw fovea
 
 # Headers keep their repository paths under include/fovea/ ("engine/graph.hpp"), which is the
 # INSTALL_INTERFACE include directory of fovea_engine.
-foreach(dir engine operators hw)
+foreach(dir engine robot operators hw)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/
     DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fovea/${dir}
     FILES_MATCHING PATTERN "*.hpp")

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "engine/types.hpp"
-#include "hw/robot_description.hpp"
+#include "robot/robot_description.hpp"
 
 namespace fovea::hw {
 

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "hw/device_params.hpp"
-#include "hw/robot_description.hpp"
+#include "robot/robot_description.hpp"
 #include "hw/serial/ptu_serial.hpp"
 #include "hw/sim/sim_devices.hpp"
 

@@ -33,7 +33,7 @@
 #include "hw/motion/footprint.hpp"
 #include "hw/motion/nav_grid.hpp"
 #include "hw/motion/trajectory.hpp"
-#include "hw/robot_description.hpp"
+#include "robot/robot_description.hpp"
 
 namespace fovea::hw {
 

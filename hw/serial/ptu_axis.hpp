@@ -9,7 +9,7 @@
 
 #include <string>
 
-#include "hw/robot_description.hpp"
+#include "robot/robot_description.hpp"
 #include "hw/serial/ptu_link.hpp"
 
 namespace fovea::hw::ptu {

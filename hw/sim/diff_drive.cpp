@@ -4,7 +4,7 @@
 
 namespace fovea::sim {
 
-DiffDriveBase::DiffDriveBase(const hw::BaseLimits& limits, const BasePose& start, double odometry_noise, uint64_t seed)
+DiffDriveBase::DiffDriveBase(const fovea::BaseLimits& limits, const BasePose& start, double odometry_noise, uint64_t seed)
     : limits_(limits), pose_(start), odom_(start), odometry_noise_(odometry_noise), rng_(seed) {
   pose_.v = pose_.w = odom_.v = odom_.w = 0;
 }

@@ -9,7 +9,7 @@
 #include <random>
 
 #include "engine/types.hpp"
-#include "hw/robot_description.hpp"
+#include "robot/robot_description.hpp"
 
 namespace fovea::sim {
 
@@ -17,7 +17,7 @@ class DiffDriveBase {
  public:
   static constexpr double kStep = 1e-3;  // s
 
-  DiffDriveBase(const hw::BaseLimits& limits, const BasePose& start, double odometry_noise = 0, uint64_t seed = 1);
+  DiffDriveBase(const fovea::BaseLimits& limits, const BasePose& start, double odometry_noise = 0, uint64_t seed = 1);
 
   // Integrates up to time t (never backwards), then sets the command.
   void command(const Twist& cmd, double t);
@@ -34,7 +34,7 @@ class DiffDriveBase {
 
  private:
   void step(BasePose& p, double v, double w) const;
-  hw::BaseLimits limits_;
+  fovea::BaseLimits limits_;
   BasePose pose_, odom_;
   Twist cmd_;
   int64_t steps_ = 0;

@@ -5,7 +5,7 @@
 
 namespace fovea::sim {
 
-PtuDynamics::PtuDynamics(const hw::PtuAxisLimits& pan, const hw::PtuAxisLimits& tilt, double pan0, double tilt0) {
+PtuDynamics::PtuDynamics(const fovea::PtuAxisLimits& pan, const fovea::PtuAxisLimits& tilt, double pan0, double tilt0) {
   pan_.lim = pan;
   tilt_.lim = tilt;
   pan_.pos = pan_.target = std::clamp(pan0, pan.min, pan.max);

@@ -8,7 +8,7 @@
 #include <cstdint>
 
 #include "engine/types.hpp"
-#include "hw/robot_description.hpp"
+#include "robot/robot_description.hpp"
 
 namespace fovea::sim {
 
@@ -16,7 +16,7 @@ class PtuDynamics {
  public:
   static constexpr double kStep = 1e-3;  // s
 
-  PtuDynamics(const hw::PtuAxisLimits& pan, const hw::PtuAxisLimits& tilt, double pan0, double tilt0);
+  PtuDynamics(const fovea::PtuAxisLimits& pan, const fovea::PtuAxisLimits& tilt, double pan0, double tilt0);
 
   void command(const PtuCmd& cmd, double t);  // integrates up to t first
   void advance_to(double t);
@@ -25,7 +25,7 @@ class PtuDynamics {
 
  private:
   struct Axis {
-    hw::PtuAxisLimits lim;
+    fovea::PtuAxisLimits lim;
     double pos = 0, vel = 0;
     double target = 0;  // position mode
     double speed = 0;   // velocity mode

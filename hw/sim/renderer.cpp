@@ -58,7 +58,7 @@ const int8_t* noise_row(size_t offset, int row, int width, std::vector<int8_t>& 
 
 }  // namespace
 
-CameraModel::CameraModel(const hw::CameraIntrinsics& intrinsics)
+CameraModel::CameraModel(const fovea::CameraIntrinsics& intrinsics)
     : in_(intrinsics), w_(intrinsics.width), h_(intrinsics.height), stride_((intrinsics.width + 3) / 4 * 4) {
   // The grid covers every pixel of the padded rows: its last column and row may lie past the image.
   grid_w_ = (stride_ - 1 + kRayGrid - 1) / kRayGrid + 1;

@@ -16,17 +16,17 @@
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
-#include "hw/robot_description.hpp"
+#include "robot/robot_description.hpp"
 #include "hw/sim/scene.hpp"
 
 namespace fovea::sim {
 
 class CameraModel {
  public:
-  explicit CameraModel(const hw::CameraIntrinsics& intrinsics);
+  explicit CameraModel(const fovea::CameraIntrinsics& intrinsics);
   int width() const { return w_; }
   int height() const { return h_; }
-  const hw::CameraIntrinsics& intrinsics() const { return in_; }
+  const fovea::CameraIntrinsics& intrinsics() const { return in_; }
   // Undistorted normalised direction (x, y, 1) of pixel (col, row), camera optical frame:
   // bilinear between the exact directions at the corners of its grid cell (kRayGrid pixels).
   Eigen::Vector2f ray(int col, int row) const;
@@ -42,7 +42,7 @@ class CameraModel {
   const Eigen::Vector2d& ideal_hi() const { return hi_; }
 
  private:
-  hw::CameraIntrinsics in_;
+  fovea::CameraIntrinsics in_;
   int w_, h_, stride_;
   int grid_w_;                  // grid columns; row i, column j is pixel (j, i) · kRayGrid
   std::vector<float> gx_, gy_;  // undistorted x, y at the grid points

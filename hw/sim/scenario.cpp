@@ -7,11 +7,11 @@
 #include <sstream>
 
 #include "engine/graph.hpp"
-#include "hw/json_reader.hpp"
+#include "robot/json_reader.hpp"
 
 namespace fovea::sim {
 
-using hw::JsonReader;
+using fovea::JsonReader;
 
 std::optional<Color> named_color(const std::string& name) {
   // sRGB-ish values divided by 255, stored B, G, R.
@@ -88,7 +88,7 @@ class ScenarioReader {
     std::string desc = r_.string(j, p, "description", {});
     if (!desc.empty()) {
       auto path = dir_ / desc;
-      for (auto& e : hw::load_robot_description(path, s.robot)) {
+      for (auto& e : fovea::load_robot_description(path, s.robot)) {
         if (e.file.empty()) e.file = path.string();
         errors.push_back(e);
       }

@@ -13,7 +13,7 @@
 
 #include "engine/diagnostic.hpp"
 #include "engine/types.hpp"
-#include "hw/robot_description.hpp"
+#include "robot/robot_description.hpp"
 
 namespace fovea::sim {
 
@@ -100,7 +100,7 @@ struct Scenario {
   std::string file, name, doc;
   uint64_t seed = 1;
   double duration = 60;
-  hw::RobotDescription robot;
+  fovea::RobotDescription robot;
   BasePose start;
   double start_pan = 0, start_tilt = 0;
   std::vector<DriveCommand> drive;

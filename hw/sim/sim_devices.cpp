@@ -10,8 +10,8 @@ class SimPtu final : public hw::PtuDevice {
   void command(const PtuCmd& cmd, double t) override { w_->command_ptu(cmd, t); }
   PtuState state(double t) override { return w_->robot_at(t).ptu; }
   void stop(double t) override { w_->command_ptu({PtuCmd::Mode::velocity, 0, 0}, t); }
-  hw::PtuAxisLimits pan_limits() const override { return w_->robot().pan; }
-  hw::PtuAxisLimits tilt_limits() const override { return w_->robot().tilt; }
+  fovea::PtuAxisLimits pan_limits() const override { return w_->robot().pan; }
+  fovea::PtuAxisLimits tilt_limits() const override { return w_->robot().tilt; }
 
  private:
   std::shared_ptr<World> w_;
@@ -23,7 +23,7 @@ class SimBase final : public hw::BaseDevice {
   void command(const Twist& cmd, double t) override { w_->command_base(cmd, t); }
   BasePose odometry(double t) override { return w_->robot_at(t).odometry; }
   void stop(double t) override { w_->command_base({}, t); }
-  hw::BaseLimits limits() const override { return w_->robot().base; }
+  fovea::BaseLimits limits() const override { return w_->robot().base; }
 
  private:
   std::shared_ptr<World> w_;
@@ -33,7 +33,7 @@ class SimLaser final : public hw::LaserDevice {
  public:
   explicit SimLaser(std::shared_ptr<World> w) : w_(std::move(w)) {}
   Scan scan(double t) override { return w_->laser_scan(w_->robot_at(t), seq_++); }
-  const hw::LaserSpec& spec() const override { return w_->robot().laser; }
+  const fovea::LaserSpec& spec() const override { return w_->robot().laser; }
 
  private:
   std::shared_ptr<World> w_;

@@ -216,7 +216,7 @@ Scene World::scene_at(double t) const {
 }
 
 Eigen::Isometry3d World::camera_pose(const BasePose& base, const PtuState& ptu, int camera) const {
-  return hw::planar(base.x, base.y, base.heading) * hw::base_to_camera(s_.robot, ptu.pan, ptu.tilt, camera);
+  return fovea::planar(base.x, base.y, base.heading) * fovea::base_to_camera(s_.robot, ptu.pan, ptu.tilt, camera);
 }
 
 Eigen::Isometry3d World::camera_pose(const RobotState& r, int camera) const {
@@ -224,9 +224,9 @@ Eigen::Isometry3d World::camera_pose(const RobotState& r, int camera) const {
 }
 
 Scan World::laser_scan(const RobotState& r, int64_t seq) const {
-  const hw::LaserSpec& spec = s_.robot.laser;
+  const fovea::LaserSpec& spec = s_.robot.laser;
   Scene sc = scene_at(r.time);
-  Eigen::Isometry3d T = hw::planar(r.pose.x, r.pose.y, r.pose.heading) * spec.mount.transform();
+  Eigen::Isometry3d T = fovea::planar(r.pose.x, r.pose.y, r.pose.heading) * spec.mount.transform();
   Eigen::Vector3f o = T.translation().cast<float>();
   std::vector<const Primitive*> near;
   for (const auto& p : sc.prims)

@@ -45,7 +45,7 @@ class World {
   explicit World(Scenario scenario);
 
   const Scenario& scenario() const { return s_; }
-  const hw::RobotDescription& robot() const { return s_.robot; }
+  const fovea::RobotDescription& robot() const { return s_.robot; }
   uint64_t seed() const { return s_.seed; }
   // How long the scenario runs (s); sim.camera ends its stream there. `fovea sim --seconds` sets it.
   double duration() const;

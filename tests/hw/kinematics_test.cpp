@@ -14,7 +14,7 @@ namespace fovea::testing {
 namespace {
 
 TEST(SimBase, StraightLineWithAccelerationRamp) {
-  hw::BaseLimits lim{1.0, 2.0, 0.5, 1.0};
+  fovea::BaseLimits lim{1.0, 2.0, 0.5, 1.0};
   sim::DiffDriveBase base(lim, {1.0, 2.0, 0.0}, 0, 1);
   base.command({0.5, 0}, 0);
   base.advance_to(5.0);
@@ -25,7 +25,7 @@ TEST(SimBase, StraightLineWithAccelerationRamp) {
 }
 
 TEST(SimBase, ArcMatchesClosedForm) {
-  hw::BaseLimits lim{1.0, 2.0, 1000, 1000};
+  fovea::BaseLimits lim{1.0, 2.0, 1000, 1000};
   sim::DiffDriveBase base(lim, {0, 0, 0}, 0, 1);
   base.command({0.4, 0.5}, 0);
   base.advance_to(3.0);
@@ -36,7 +36,7 @@ TEST(SimBase, ArcMatchesClosedForm) {
 }
 
 TEST(SimBase, SpeedAndAccelerationCapsHold) {
-  hw::BaseLimits lim{0.8, 1.5, 0.8, 2.0};
+  fovea::BaseLimits lim{0.8, 1.5, 0.8, 2.0};
   sim::DiffDriveBase base(lim, {0, 0, 0}, 0, 1);
   base.command({5.0, -9.0}, 0);  // far beyond the caps
   double v_prev = 0, w_prev = 0;
@@ -65,7 +65,7 @@ TEST(SimBase, ScenarioDriveScriptAndSimDevice) {
   EXPECT_NEAR(odo.x, 1.6, 2e-3);
 }
 
-hw::PtuAxisLimits axis(double lo, double hi, double v, double a) { return {lo, hi, v, a}; }
+fovea::PtuAxisLimits axis(double lo, double hi, double v, double a) { return {lo, hi, v, a}; }
 
 TEST(SimPtu, TrapezoidalMoveKeepsLimitsAndArrivesOnTime) {
   sim::PtuDynamics ptu(axis(-1, 1, 1.0, 2.0), axis(-0.5, 0.5, 1.0, 2.0), 0, 0);

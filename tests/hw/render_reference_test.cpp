@@ -18,8 +18,8 @@ namespace {
 using V3 = Eigen::Vector3f;
 
 // The shipped B21 camera scaled to width × height (same field of view, same distortion).
-hw::CameraIntrinsics small_camera(const hw::CameraIntrinsics& full, int width, int height) {
-  hw::CameraIntrinsics c = full;
+fovea::CameraIntrinsics small_camera(const fovea::CameraIntrinsics& full, int width, int height) {
+  fovea::CameraIntrinsics c = full;
   const double sx = static_cast<double>(width) / full.width, sy = static_cast<double>(height) / full.height;
   c.width = width, c.height = height;
   c.K(0, 0) *= sx, c.K(0, 2) *= sx, c.K(1, 1) *= sy, c.K(1, 2) *= sy;
@@ -179,7 +179,7 @@ TEST(RenderReference, NoiseHasTheSettingsSigmaAcrossTheTableEnd) {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // at 1 m height, optical axis along +x
   pose.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
   pose.translation() = Eigen::Vector3d(0, 0, 1);
-  hw::CameraIntrinsics intrinsics;
+  fovea::CameraIntrinsics intrinsics;
   intrinsics.width = 320, intrinsics.height = 240;
   intrinsics.K = cv::Matx33d(270, 0, 159.5, 0, 270, 119.5, 0, 0, 1);
   sim::CameraModel cam(intrinsics);

@@ -1,11 +1,11 @@
-#include "hw/json_reader.hpp"
+#include "robot/json_reader.hpp"
 
 #include <fstream>
 #include <sstream>
 
 #include "engine/graph.hpp"
 
-namespace fovea::hw {
+namespace fovea {
 
 bool JsonReader::parse_file(const std::filesystem::path& path, json& out, Diagnostics& errors) {
   std::ifstream in(path, std::ios::binary);
@@ -107,4 +107,4 @@ std::string JsonReader::string(const json& obj, const std::string& ptr, const ch
   return v->get<std::string>();
 }
 
-}  // namespace fovea::hw
+}  // namespace fovea

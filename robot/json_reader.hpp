@@ -12,7 +12,7 @@
 #include "engine/diagnostic.hpp"
 #include "engine/packet.hpp"
 
-namespace fovea::hw {
+namespace fovea {
 
 class JsonReader {
  public:
@@ -59,4 +59,4 @@ class JsonReader {
   Diagnostics* errors_;
 };
 
-}  // namespace fovea::hw
+}  // namespace fovea

@@ -18,7 +18,7 @@
 
 #include "engine/diagnostic.hpp"
 
-namespace fovea::hw {
+namespace fovea {
 
 struct Mount {
   Eigen::Vector3d xyz = Eigen::Vector3d::Zero();
@@ -74,4 +74,4 @@ Eigen::Isometry3d base_to_camera(const RobotDescription& robot, double pan, doub
 // Planar pose (x, y, heading) as a 3-D transform.
 Eigen::Isometry3d planar(double x, double y, double heading);
 
-}  // namespace fovea::hw
+}  // namespace fovea

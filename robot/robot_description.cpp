@@ -1,8 +1,8 @@
-#include "hw/robot_description.hpp"
+#include "robot/robot_description.hpp"
 
-#include "hw/json_reader.hpp"
+#include "robot/json_reader.hpp"
 
-namespace fovea::hw {
+namespace fovea {
 
 Eigen::Isometry3d Mount::transform() const {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
@@ -152,4 +152,4 @@ Diagnostics load_robot_description(const std::filesystem::path& file, RobotDescr
   return errors;
 }
 
-}  // namespace fovea::hw
+}  // namespace fovea
