@@ -52,7 +52,7 @@ fovea_warnings(fovea_engine)
 file(GLOB FOVEA_ROBOT_SOURCES CONFIGURE_DEPENDS robot/*.cpp)
 add_library(fovea_robot SHARED ${FOVEA_ROBOT_SOURCES})
 add_library(fovea::robot ALIAS fovea_robot)
-target_link_libraries(fovea_robot PUBLIC fovea_engine Eigen3::Eigen opencv_core PRIVATE spdlog::spdlog)
+target_link_libraries(fovea_robot PUBLIC fovea_engine Eigen3::Eigen opencv_core PRIVATE opencv_calib3d spdlog::spdlog)
 fovea_warnings(fovea_robot)
 
 # ---- fovea_operators: vision operators, one file pair each ----

@@ -35,6 +35,7 @@ if(TARGET fovea_hw_tests)
   target_link_libraries(fovea_hw_tests PRIVATE fovea_hw opencv_calib3d)
 endif()
 
+fovea_test_suite(fovea_robot_tests robot)
 fovea_test_suite(fovea_skill_tests skills)
 if(TARGET fovea_skill_tests)
   target_link_libraries(fovea_skill_tests PRIVATE fovea_skills fovea_hw)
