@@ -56,6 +56,10 @@ void ControlServer::close_session(Session& s) {
   if (s.events) s.events->close();
 }
 
+void ControlServer::add_op(const std::string& name, Op op) {
+  if (!ops_.emplace(name, std::move(op)).second) throw std::logic_error("control op \"" + name + "\" exists already");
+}
+
 std::vector<std::string> ControlServer::ops() const {
   std::vector<std::string> names;
   for (const auto& [name, op] : ops_) names.push_back(name);
@@ -203,11 +207,11 @@ void ControlServer::add_ops() {
     return json{{"epoch", rt_.epoch()}, {"graph", rt_.graph_json()}};
   };
   ops_["graph.apply"] = [this](const Args& a, Session&) {
-    a.only({"graph", "path", "dry_run"});
+    a.only({"graph", "path", "args", "dry_run"});
     if (a.has("graph") == a.has("path"))
       throw ControlError(Code::bad_request, "graph.apply takes either \"graph\" (an inline graph) or \"path\" (a file)",
                          "/args");
-    return transact_one(edit_from_args("apply", a.raw(), {"graph", "path"}), a, "/args");
+    return transact_one(edit_from_args("apply", a.raw(), {"graph", "path", "args"}), a, "/args");
   };
   ops_["tx"] = [this](const Args& a, Session&) {
     a.only({"edits", "dry_run"});

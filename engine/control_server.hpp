@@ -57,8 +57,13 @@ class ControlServer final : public LineService {
   const AllowedRoots& roots() const { return roots_; }
   std::vector<std::string> ops() const;  // sorted names
 
- private:
+  // Operations of a layer above the engine (the skill server's skill.*, the sequencer's
+  // agenda.*): the handler returns the result or throws ControlError. Add them before the first
+  // session opens; a name the engine already serves is a std::logic_error.
   using Op = std::function<json(const Args&, Session&)>;
+  void add_op(const std::string& name, Op op);
+
+ private:
   void add_ops();
   json dispatch(const Request& r, Session& s);
   json transact_one(json edit, const Args& a, const std::string& pointer);

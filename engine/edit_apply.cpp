@@ -126,13 +126,17 @@ struct Applier {
 
   bool apply(const Edit& e) {
     LoadResult r;
-    if (!e.path.empty()) {
+    LoadOptions load{out.graph.args, {}};
+    for (const auto& [name, value] : e.args.items()) load.args[name] = value;
+    if (e.spec) {
+      r.graph = *e.spec;
+    } else if (!e.path.empty()) {
       fs::path file = fs::path(e.path).is_absolute() ? fs::path(e.path) : opt.base_dir / e.path;
       if (!opt.allowed_roots.empty() && !path_inside(file, opt.allowed_roots))
         return fail("forbidden", "/path", "\"" + e.path + "\" is outside the allowed directories");
-      r = load_graph_file(file, LoadOptions{out.graph.args, {}});
+      r = load_graph_file(file, load);
     } else {
-      r = load_graph_text(e.graph.dump(), "<request>", opt.base_dir, LoadOptions{out.graph.args, {}});
+      r = load_graph_text(e.graph.dump(), "<request>", opt.base_dir, load);
     }
     if (!r.ok()) {
       for (auto& d : r.errors) {

@@ -41,8 +41,10 @@ json to_json(const Edit& e) {
     case Edit::Op::set_param: j["node"] = e.id, j["param"] = e.param, j["value"] = e.value; break;
     case Edit::Op::set_lifecycle: j["node"] = e.id, j["state"] = e.state; break;
     case Edit::Op::apply:
-      if (!e.path.empty()) j["path"] = e.path;
+      if (e.spec) j["graph"] = e.spec->to_json();
+      else if (!e.path.empty()) j["path"] = e.path;
       else j["graph"] = e.graph;
+      if (!e.args.empty()) j["args"] = e.args;
       break;
   }
   return j;
@@ -119,6 +121,11 @@ std::optional<Edit> parse_edit(const json& j, const std::string& pointer, Diagno
     case Edit::Op::apply: {
       allowed.insert("graph");
       allowed.insert("path");
+      allowed.insert("args");
+      if (j.contains("args")) {
+        if (!j["args"].is_object()) errors.push_back({"", pointer + "/args", "\"args\" must be an object of placeholder values"});
+        else e.args = j["args"];
+      }
       bool g = j.contains("graph"), p = j.contains("path");
       if (g == p) errors.push_back({"", pointer, "apply needs exactly one of \"graph\" (an inline graph) or \"path\""});
       else if (g && !j["graph"].is_object()) errors.push_back({"", pointer + "/graph", "\"graph\" must be an object"});

@@ -4,11 +4,12 @@
 //   {"op": "add_node", "id", "type", "params"}     {"op": "remove_node", "id"}
 //   {"op": "connect", "from": "a.out", "to": "b.in"} {"op": "disconnect", "from", "to"}
 //   {"op": "set_param", "node", "param", "value"}   {"op": "set_lifecycle", "node", "state"}
-//   {"op": "apply", "graph": {...}}  or  {"op": "apply", "path": "..."}
+//   {"op": "apply", "graph": {...}}  or  {"op": "apply", "path": "..."}, optionally "args": {...}
 // Runtime::transact validates the edits in order against the state the earlier ones produce,
 // prepares new nodes off the hot path, and commits at a wave boundary: all or nothing.
 
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,6 +31,12 @@ struct Edit {
   std::string state;             // set_lifecycle: "active", "inactive" or "reset"
   json graph;                    // apply: an inline graph (null when `path` is used)
   std::string path;              // apply: a graph file, relative to TxOptions::base_dir
+  // apply: values of ${name} placeholders for this graph, over the running graph's own (a
+  // skill's arguments: `{"objects": [...]}`); they do not stay with the running graph.
+  json args = json::object();
+  // apply (C++ API only): a graph already loaded and merged, e.g. the skill server's composition
+  // of the active behaviours; used instead of `graph` / `path`, `args` do not apply to it.
+  std::shared_ptr<const GraphSpec> spec;
 };
 const char* to_string(Edit::Op op);
 json to_json(const Edit& e);

@@ -124,6 +124,28 @@ TEST_F(TransactionTest, DryRunReportsTheDiffAndChangesNothing) {
   EXPECT_EQ(r.diff["updated"][0]["params"], json({{"tag", "t"}}));
 }
 
+// A skill passes its arguments to its behaviour file as placeholder values of one apply edit;
+// they fill that graph only and do not stay with the running graph.
+TEST_F(TransactionTest, ApplyFillsPlaceholdersFromItsArgs) {
+  Runtime rt(test_registry(), graph_from(kChain), {.deterministic = true});
+  const json behaviour = json::parse(R"({"fovea": 1, "args": {"tag": "default"}, "nodes": {
+      "src": {"type": "test.counter", "params": {"count": 20}},
+      "a": {"type": "test.stamp", "params": {"tag": "${tag}"}},
+      "sink": {"type": "test.collect", "params": {"name": "main"}}},
+    "edges": [["src.out", "a.in"], ["a.out", "sink.in"]]})");
+  TxResult r = rt.transact(edits(json::array({{{"op", "apply"}, {"graph", behaviour}, {"args", {{"tag", "red"}}}}})));
+  ASSERT_TRUE(r.ok) << r.message();
+  EXPECT_EQ(r.diff["updated"][0]["params"], json({{"tag", "red"}}));
+  EXPECT_EQ(*rt.param("a", "tag"), "red");
+  r = rt.transact(edits(json::array({{{"op", "apply"}, {"graph", behaviour}}})));
+  ASSERT_TRUE(r.ok) << r.message();
+  EXPECT_EQ(*rt.param("a", "tag"), "default");  // the earlier args did not stay
+  Diagnostics errors;
+  EXPECT_FALSE(parse_edit(json::parse(R"({"op": "apply", "path": "x.json", "args": [1]})"), "/e", errors));
+  ASSERT_FALSE(errors.empty());
+  EXPECT_EQ(errors[0].pointer, "/e/args");
+}
+
 TEST_F(TransactionTest, ResourceClaimedTwiceIsAConflict) {
   Runtime rt(test_registry(), graph_from(R"({"fovea": 1, "nodes": {
       "src": {"type": "test.counter"}, "m1": {"type": "test.actuator", "params": {"device": "ptu"}}},
