@@ -196,6 +196,36 @@ class Stamp final : public Node {
   std::string gen_;
 };
 
+// Emits `event` when the packet numbered `at` passes (skill tests: a stand-in for object.found,
+// goal.reached, ...), with the packet's n and the node's tag as payload; forwards every packet.
+class Signal final : public Node {
+ public:
+  static constexpr In<JsonValue> kIn{0};
+  static constexpr Out<JsonValue> kOut{0};
+  static NodeSpec spec() {
+    return SpecBuilder("test.signal", "Emits an event when a given packet passes.")
+        .input(kIn, "in", InputMode::trigger, "json from test.counter")
+        .output(kOut, "out", "the input")
+        .text("event", "test.signal", "event name")
+        .integer("at", 0, 0, {}, "the packet n that fires the event")
+        .text("tag", "", "copied into the payload");
+  }
+  void configure(const Params& p) override {
+    event_ = p.get<std::string>("event");
+    at_ = p.get<int64_t>("at");
+    tag_ = p.get<std::string>("tag");
+  }
+  void process(Context& ctx) override {
+    const JsonValue* v = ctx.in(kIn);
+    if (v->value.value("n", int64_t{-1}) == at_) ctx.emit(event_, {{"n", at_}, {"tag", tag_}});
+    ctx.out(kOut, *v);
+  }
+
+ private:
+  std::string event_, tag_;
+  int64_t at_ = 0;
+};
+
 // configure() waits for a pass of the TestGate named by `latch` (prepare off the hot path).
 class Latch final : public Node {
  public:
@@ -311,6 +341,7 @@ void ActuatorLog::reset() {
 
 void register_test_nodes(Registry& r) {
   r.add<Stamp>();
+  r.add<Signal>();
   r.add<Latch>();
   r.add<ConfigFail>();
   r.add<Actuator>();
