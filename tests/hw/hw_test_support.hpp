@@ -13,6 +13,7 @@
 #include "hw/register.hpp"
 #include "hw/sim/scenario.hpp"
 #include "operators/register.hpp"
+#include "tests/support/harness.hpp"  // count_events
 
 namespace fovea::testing {
 
@@ -33,13 +34,6 @@ inline std::string dark_world(const std::string& robot_extra = "", const std::st
          robot_extra + R"(}, "camera": {"noise": 0, "exposure": 0},
             "world": {"ambient": 0, "floor": "black", "ceiling": "black", "ceiling_height": 5)" +
          world_extra + "}}";
-}
-
-// How many of `events` are named `name`.
-inline int count_events(const std::vector<Event>& events, const std::string& name) {
-  int n = 0;
-  for (const auto& e : events) n += e.name == name;
-  return n;
 }
 
 inline const Registry& hw_registry() {

@@ -72,4 +72,11 @@ class NodeHarness {
   std::string error_;
 };
 
+// How many of `events` are named `name`.
+inline int count_events(const std::vector<Event>& events, const std::string& name) {
+  int n = 0;
+  for (const auto& e : events) n += e.name == name;
+  return n;
+}
+
 }  // namespace fovea::testing

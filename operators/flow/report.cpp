@@ -1,0 +1,42 @@
+#include "operators/flow/report.hpp"
+
+namespace fovea::ops {
+
+NodeSpec Report::spec() {
+  return SpecBuilder("flow.report", "Emits an event with the identifiers of a list input (once, or on change).")
+      .input(kIn, "in", InputMode::trigger, "a list (its elements' JSON form carries the identifier field)")
+      .text("event", "report", "the event's name")
+      .text("field", "id", "identifier field of an element; elements without it are ignored")
+      .flag("once", true, "fire the first time only; off: whenever the set of identifiers changes")
+      .integer("min_count", 1, 1, {}, "identifiers needed before it fires")
+      .event("<event>", {"ids", "objects"}, "the identifiers (sorted) and the elements that carry them");
+}
+
+void Report::configure(const Params& p) {
+  event_ = p.get<std::string>("event");
+  field_ = p.get<std::string>("field");
+  once_ = p.get<bool>("once");
+  min_count_ = p.get<int64_t>("min_count");
+  if (event_.empty()) throw ConfigError("event: must not be empty");
+  fired_ = false;
+  last_.clear();
+}
+
+void Report::process(Context& ctx) {
+  if (once_ && fired_) return;
+  const json v = ctx.packet(kIn).value_json();
+  if (!v.is_array()) return;
+  std::set<std::string> ids;
+  json objects = json::array();
+  for (const auto& e : v) {
+    if (!e.is_object() || !e.contains(field_)) continue;
+    ids.insert(e[field_].is_string() ? e[field_].get<std::string>() : e[field_].dump());
+    objects.push_back(e);
+  }
+  if (static_cast<int64_t>(ids.size()) < min_count_ || ids == last_) return;
+  last_ = ids;
+  fired_ = true;
+  ctx.emit(event_, {{"ids", json(std::vector<std::string>(ids.begin(), ids.end()))}, {"objects", objects}});
+}
+
+}  // namespace fovea::ops
