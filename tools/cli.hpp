@@ -53,6 +53,7 @@ std::unique_ptr<Runtime> make_runtime(const Registry& registry, GraphSpec graph,
 
 // Subcommands.
 void add_run(CLI::App& app, GlobalOptions& g);
+void add_eval_recognition(CLI::App& app, GlobalOptions& g);
 void add_validate(CLI::App& app, GlobalOptions& g);
 void add_ops(CLI::App& app, GlobalOptions& g);
 void add_schema(CLI::App& app, GlobalOptions& g);

@@ -91,6 +91,9 @@ inline std::string fovea_bin() {
   return b ? b : FOVEA_BUILD_DIR "/fovea";
 }
 
+// A file of the source tree, e.g. source_path("graphs/scenarios/office.json").
+inline std::string source_path(const std::string& rel) { return std::string(FOVEA_SOURCE_DIR) + "/" + rel; }
+
 // Runs `fovea ARGS...`.
 inline ProcessResult run_fovea(const std::vector<std::string>& args, Streams streams = Streams::merged) {
   std::vector<std::string> argv{fovea_bin()};

@@ -15,8 +15,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string bin() { return std::getenv("FOVEA_BIN") ? std::getenv("FOVEA_BIN") : FOVEA_BUILD_DIR "/fovea"; }
-std::string src(const std::string& rel) { return std::string(FOVEA_SOURCE_DIR) + "/" + rel; }
+std::string bin() { return test::fovea_bin(); }
+std::string src(const std::string& rel) { return test::source_path(rel); }
 
 std::vector<json> events_of(const fs::path& file) {
   std::vector<json> events;

@@ -16,8 +16,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string bin() { return std::getenv("FOVEA_BIN") ? std::getenv("FOVEA_BIN") : FOVEA_BUILD_DIR "/fovea"; }
-std::string src(const std::string& rel) { return std::string(FOVEA_SOURCE_DIR) + "/" + rel; }
+std::string bin() { return test::fovea_bin(); }
+std::string src(const std::string& rel) { return test::source_path(rel); }
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

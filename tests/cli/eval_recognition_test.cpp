@@ -1,0 +1,67 @@
+// `fovea eval-recognition`, the smoke version of the table-1 benchmark that CI runs: two seeded
+// runs per speed, the same numbers on every run, objects in view in every run, and the
+// recognition pipeline finding most of them without a false classification. The full benchmark
+// (160 runs per speed) is `tools/dev bench`.
+#include <regex>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "tests/cli/run_process.hpp"
+#include "tests/cli/temp_dir.hpp"
+
+namespace fovea::testing {
+namespace {
+
+struct Row {
+  double speed = 0, rate = 0;
+  long runs = 0, frames = 0, in_view = 0, recognised = 0, false_count = 0;
+};
+
+std::vector<Row> rows(const std::string& out) {
+  static const std::regex line(
+      R"(speed=([0-9.]+) runs=(\d+) frames=(\d+) in_view=(\d+) recognised=(\d+) rate=([0-9.]+) false=(\d+) ms_per_frame=[0-9.]+)");
+  std::vector<Row> r;
+  std::istringstream in(out);
+  for (std::string l; std::getline(in, l);) {
+    std::smatch m;
+    if (!std::regex_match(l, m, line)) continue;
+    r.push_back({std::stod(m[1]), std::stod(m[6]), std::stol(m[2]), std::stol(m[3]), std::stol(m[4]),
+                 std::stol(m[5]), std::stol(m[7])});
+  }
+  return r;
+}
+
+TEST(EvalRecognition, SmokeRunIsDeterministicAndFindsTheObjects) {
+  test::TempDir dir("fovea-eval-recognition");
+  const std::vector<std::string> args{"eval-recognition", "--graph", test::source_path("graphs/behaviours/recognize.json"),
+                                      "--runs", "2", "--speeds", "0,0.3", "--out", dir.path().string(), "-q"};
+  auto a = test::run_fovea(args, test::Streams::separate);
+  ASSERT_EQ(a.exit_code, 0) << a.out << a.err;
+  auto r = rows(a.out);
+  ASSERT_EQ(r.size(), 2u) << a.out;
+  for (const auto& row : r) {
+    EXPECT_EQ(row.runs, 2);
+    EXPECT_EQ(row.frames, 2 * 100);  // 10 s at 10 Hz per run
+    EXPECT_GE(row.in_view, 2) << "every run has objects in view";
+    EXPECT_GE(row.rate, 0.5) << a.out;
+    EXPECT_EQ(row.false_count, 0) << a.out;
+  }
+  auto b = test::run_fovea(args, test::Streams::separate);
+  ASSERT_EQ(b.exit_code, 0);
+  auto r2 = rows(b.out);
+  ASSERT_EQ(r2.size(), 2u);
+  for (size_t i = 0; i < r.size(); ++i) {
+    EXPECT_EQ(r2[i].recognised, r[i].recognised);
+    EXPECT_EQ(r2[i].in_view, r[i].in_view);
+    EXPECT_EQ(r2[i].false_count, r[i].false_count);
+  }
+}
+
+TEST(EvalRecognition, AMissingGraphIsAUsageError) {
+  auto r = test::run_fovea({"eval-recognition", "--graph", "/nonexistent/graph.json"});
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+}
+
+}  // namespace
+}  // namespace fovea::testing
