@@ -24,6 +24,16 @@ json to_json(const Blob& b) {
   return j;
 }
 
+json to_json(const Object& o) {
+  json j = to_json(static_cast<const Blob&>(o));
+  j["type"] = o.type;
+  if (o.pos3d) j["pos3d"] = *o.pos3d;
+  if (o.distance) j["distance"] = *o.distance;
+  if (o.pos2d) j["pos2d"] = *o.pos2d;
+  if (o.id) j["id"] = *o.id;
+  return j;
+}
+
 json to_json(const PtuState& s) {
   return {{"pan", s.pan}, {"tilt", s.tilt}, {"pan_speed", s.pan_speed}, {"tilt_speed", s.tilt_speed},
           {"moving", s.moving}, {"at_limit", s.at_limit}};
@@ -96,6 +106,12 @@ json blobs_json(const void* v) {
   return out;
 }
 
+json objects_json(const void* v) {
+  json out = json::array();
+  for (const auto& o : *static_cast<const Objects*>(v)) out.push_back(to_json(o));
+  return out;
+}
+
 json text_json(const void* v) { return static_cast<const Text*>(v)->text; }
 json json_json(const void* v) { return static_cast<const JsonValue*>(v)->value; }
 json any_json(const void*) { return nullptr; }
@@ -109,7 +125,7 @@ const PortType kAny{"any", any_json, "accepts every type"};
 
 // Names reserved for the robot's types (DESIGN §2); their C++ values arrive with the issues that
 // need them, but graphs may already name them in port declarations of plugins.
-const PortType kObjects{"objects", any_json, "classified objects"};
+const PortType kObjects{"objects", objects_json, "classified objects: blob features plus type, pos3d, distance, pos2d, id"};
 const PortType kTrack{"track", any_json, "a tracked target"};
 const PortType kHeading{"heading", any_json, "a direction (rad)"};
 const PortType kDistance{"distance", any_json, "a distance (m)"};
@@ -128,6 +144,7 @@ const PortType kGoal{"goal", typed_json<Goal>,
 const PortType& PortTraits<cv::Mat>::type() { return kImage; }
 const PortType& PortTraits<Masks>::type() { return kMask; }
 const PortType& PortTraits<Blobs>::type() { return kBlobs; }
+const PortType& PortTraits<Objects>::type() { return kObjects; }
 const PortType& PortTraits<Text>::type() { return kText; }
 const PortType& PortTraits<JsonValue>::type() { return kJson; }
 const PortType& PortTraits<AnyPacket>::type() { return kAny; }

@@ -51,6 +51,22 @@ struct Blob {
 using Blobs = std::vector<Blob>;
 json to_json(const Blob& b);
 
+// `objects`: blobs the classifier named (classify.objects), with their place once the frame had a
+// pose and the robot description was known, and an identifier once objects.database gave one.
+struct Object : Blob {
+  Object() = default;
+  Object(Blob blob, std::string kind) : Blob(std::move(blob)), type(std::move(kind)) {}
+  std::string type;                          // ball, trashcan, ... (graphs/models/objects.json)
+  std::optional<std::array<double, 3>> pos3d;  // floor point under the object, world frame (m):
+                                             // odometry when the frame had a base pose, else base
+  std::optional<double> distance;            // depth of pos3d along the camera's optical axis (m)
+  std::optional<std::array<double, 2>> pos2d;  // bearing (rad, > 0 left), range (m) in the base frame
+  std::optional<std::string> id;             // "obj-7", given by objects.database
+};
+using Objects = std::vector<Object>;
+// A blob's JSON form plus "type", and "pos3d", "distance", "pos2d" ([bearing, range]), "id" when set.
+json to_json(const Object& o);
+
 struct Text {
   std::string text;
 };
@@ -128,6 +144,7 @@ struct AnyPacket {};
 FOVEA_PORT_TRAITS(cv::Mat)
 FOVEA_PORT_TRAITS(Masks)
 FOVEA_PORT_TRAITS(Blobs)
+FOVEA_PORT_TRAITS(Objects)
 FOVEA_PORT_TRAITS(Text)
 FOVEA_PORT_TRAITS(JsonValue)
 FOVEA_PORT_TRAITS(AnyPacket)

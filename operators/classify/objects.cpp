@@ -1,0 +1,90 @@
+#include "operators/classify/objects.hpp"
+
+#include <set>
+
+#include "operators/classify/object_geometry.hpp"
+#include "robot/camera_geometry.hpp"
+
+namespace fovea::ops {
+
+NodeSpec ClassifyObjects::spec() {
+  return SpecBuilder("classify.objects",
+                     "Classifies blobs as objects of the active object list by tilt-dependent feature bounds.")
+      .input(kBlobs, "blobs", InputMode::trigger, "colour blobs of one frame (its pose gives the tilt)")
+      .output(kObjects, "objects", "blobs that passed exactly one model of the list, with type and position")
+      .path("models", nullptr, "object model base (graphs/models/objects.json)")
+      .param({"objects", ParamType::any_json, json::array(), {}, {}, {},
+              "object list of the active command: [{\"type\", \"color\"}], notype/nocolor match any", true})
+      .number("default_tilt", -0.35, -1.6, 1.6, "PTU tilt (rad, < 0 looks down) for frames without a pose", true)
+      .path("robot", "", "robot description (graphs/robots/b21.json) for pos3d, distance and pos2d; empty: none")
+      .event("object.found", {"type", "color", "bbox", "size", "pos3d", "distance"},
+             "an object of the list was classified in this frame (payload: the object)");
+}
+
+void ClassifyObjects::configure(const Params& p) {
+  base_ = load_model_base_or_throw(p.get<std::string>("models"));
+  robot_ = robot_param(p.get<std::string>("robot"));
+  update(p);
+}
+
+void ClassifyObjects::update(const Params& p) {
+  set_object_list(p.at("objects"));  // throws before anything changes
+  default_tilt_ = p.get<double>("default_tilt");
+}
+
+void ClassifyObjects::set_object_list(const json& list) {
+  Diagnostics errors;
+  std::vector<ObjectRequest> requests = read_object_list(list, base_, "/params/objects", errors);
+  if (!errors.empty()) {
+    std::string msg = "objects: not an object list of " + base_.file + ":";
+    for (const auto& e : errors) msg += "\n  " + format(e);
+    throw ConfigError(msg);
+  }
+  std::set<std::string> types;
+  for (const auto& q : requests) types.insert(q.type);
+  single_ = types.size() == 1 && *types.begin() != kNoType ? base_.find(*types.begin()) : nullptr;
+  requests_ = std::move(requests);
+}
+
+std::optional<std::string> ClassifyObjects::classify(const Blob& blob, double tilt) const {
+  auto requested = [&](const std::string& type) {
+    for (const auto& q : requests_)
+      if (q.matches(type, blob.color)) return true;
+    return false;
+  };
+  if (single_) {
+    if (requested(single_->type) && single_->has_color(blob.color) && single_->fits(blob, tilt)) return single_->type;
+    return std::nullopt;
+  }
+  // Several types may be asked for: the blob must fit exactly one model of the whole base.
+  const ObjectModel* fit = nullptr;
+  for (const auto& [type, model] : base_.models) {
+    if (!model.has_color(blob.color) || !model.fits(blob, tilt)) continue;
+    if (fit) return std::nullopt;  // ambiguous
+    fit = &model;
+  }
+  if (fit && requested(fit->type)) return fit->type;
+  return std::nullopt;
+}
+
+void ClassifyObjects::process(Context& ctx) {
+  const Blobs* blobs = ctx.in(kBlobs);
+  if (!blobs) return;
+  const Pose& pose = frame_pose(ctx, kBlobs.index);
+  const double tilt = pose.tilt.value_or(default_tilt_);
+  std::optional<CameraView> view;
+  if (robot_) view = camera_view(*robot_, pose);
+
+  Objects out;
+  for (const Blob& b : *blobs) {
+    std::optional<std::string> type = classify(b, tilt);
+    if (!type) continue;
+    Object o{b, *type};
+    if (view) locate_object(o, *view, pose);
+    ctx.emit("object.found", to_json(o));
+    out.push_back(std::move(o));
+  }
+  ctx.out(kObjects, std::move(out));
+}
+
+}  // namespace fovea::ops

@@ -1,0 +1,53 @@
+#pragma once
+// classify.objects — names blobs as objects by object-specific classifiers (paper §3.2).
+//
+// Inputs:   blobs (blobs, trigger)  colour blobs of one frame; the tilt is the frame's PTU tilt
+//                                   (packet pose), else `default_tilt`
+// Outputs:  objects (objects)       the blobs that passed one model of the object list, with their
+//                                   type, and pos3d/distance/pos2d when `robot` is set and the
+//                                   frame has a pose
+// Params:   models       (path, required)  model base, e.g. graphs/models/objects.json
+//           objects      (json, default [], dynamic)  the object list of the active command:
+//                        [{"type": "ball", "color": "red"}, ...]; `notype` / `nocolor` (or a
+//                        missing key) match any; [] classifies nothing
+//           default_tilt (number rad, default -0.35, dynamic)  tilt for frames without a pose
+//           robot        (path, default "")  robot description for the floor point of objects
+// Events:   object.found {object fields}  once per classified object per frame
+//
+// Restrictive (the paper prefers omitting to misclassifying): a blob passes a model only when its
+// colour is one of the model's and every feature the model bounds lies inside the bounds
+// interpolated at the tilt; a blob that fits two models of the base is dropped as ambiguous,
+// unless the object list asks for a single type (then only that model is tried).
+
+#include <optional>
+
+#include "engine/node.hpp"
+#include "operators/classify/model_base.hpp"
+#include "robot/robot_description.hpp"
+
+namespace fovea::ops {
+
+class ClassifyObjects final : public Node {
+ public:
+  static constexpr In<Blobs> kBlobs{0};
+  static constexpr Out<Objects> kObjects{0};
+  static NodeSpec spec();
+
+  void configure(const Params& p) override;
+  void update(const Params& p) override;
+  void process(Context& ctx) override;
+
+  // The type a blob is classified as at this tilt, or nullopt (no model, or ambiguous).
+  std::optional<std::string> classify(const Blob& blob, double tilt) const;
+
+ private:
+  void set_object_list(const json& list);
+
+  ModelBase base_;
+  std::vector<ObjectRequest> requests_;
+  const ObjectModel* single_ = nullptr;  // the list names exactly one type
+  double default_tilt_ = -0.35;
+  std::optional<RobotDescription> robot_;
+};
+
+}  // namespace fovea::ops
