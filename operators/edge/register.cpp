@@ -1,7 +1,8 @@
+#include "operators/edge/canny.hpp"
 #include "operators/register.hpp"
 
 namespace fovea {
 
-void register_edge_operators(Registry& /*r*/) {}
+void register_edge_operators(Registry& r) { r.add<ops::EdgeCanny>(); }
 
 }  // namespace fovea

@@ -1,7 +1,8 @@
 #include "operators/register.hpp"
+#include "operators/track/hausdorff.hpp"
 
 namespace fovea {
 
-void register_track_operators(Registry& /*r*/) {}
+void register_track_operators(Registry& r) { r.add<ops::TrackHausdorff>(); }
 
 }  // namespace fovea
