@@ -63,6 +63,12 @@ target_link_libraries(fovea_operators PUBLIC fovea_robot fovea_engine
   PRIVATE opencv_imgproc opencv_imgcodecs opencv_videoio spdlog::spdlog)
 fovea_warnings(fovea_operators)
 
+# The contour tracker's inner loops (Hausdorff search, ROI Canny) are optimised in every build type,
+# like the renderer below: `fovea eval-track` and the ASan tests run them over hundreds of frames.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(operators/track/hausdorff.cpp operators/edge/canny.cpp PROPERTIES COMPILE_OPTIONS "-O2")
+endif()
+
 # ---- fovea_hw: device interfaces and back-ends, the simulated world and camera (hw/sim/) ----
 file(GLOB_RECURSE FOVEA_HW_SOURCES CONFIGURE_DEPENDS hw/*.cpp)
 add_library(fovea_hw SHARED ${FOVEA_HW_SOURCES})
@@ -111,6 +117,8 @@ foreach(layer fovea_skills fovea_sequencer)
     target_link_libraries(fovea PRIVATE ${layer})
   endif()
 endforeach()
+# `fovea eval-track` runs OpenCV's KCF and CSRT (contrib tracking) and CamShift (video) as baselines.
+target_link_libraries(fovea PRIVATE opencv_tracking opencv_video)
 find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 target_include_directories(fovea SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
 fovea_warnings(fovea)

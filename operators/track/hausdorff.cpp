@@ -40,7 +40,37 @@ cv::Rect bounds(const std::vector<cv::Point>& pts) {
 
 std::array<int, 4> box_of(const cv::Rect& r) { return {r.x, r.y, r.width, r.height}; }
 
+// The squared distances dx² + dy² ≤ r² that lattice points can have, ascending, from 0.
+std::vector<int> lattice_levels(double r) {
+  const int R = static_cast<int>(std::floor(r + 1e-9));
+  std::vector<int> levels;
+  for (int dy = 0; dy <= R; ++dy)
+    for (int dx = 0; dx <= R; ++dx)
+      if (dx * dx + dy * dy <= r * r + 1e-9) levels.push_back(dx * dx + dy * dy);
+  std::sort(levels.begin(), levels.end());
+  levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
+  return levels;
+}
+
+// At least n − allowed_misses of the model points (offsets from `base`) land on a set pixel;
+// stops as soon as too many have missed (early rejection).
+bool hits_enough(const uchar* base, const std::vector<ptrdiff_t>& offsets, size_t allowed_misses) {
+  size_t misses = 0;
+  for (const ptrdiff_t o : offsets)
+    if (!base[o] && ++misses > allowed_misses) return false;
+  return true;
+}
+
 }  // namespace
+
+std::vector<cv::Point> thin_out(std::vector<cv::Point> pts, size_t max_points) {
+  if (max_points == 0 || pts.size() <= max_points) return pts;
+  std::vector<cv::Point> out;
+  out.reserve(max_points);
+  // Evenly spaced picks by index: for raster-ordered pixels that is an even spatial thinning.
+  for (size_t i = 0; i < max_points; ++i) out.push_back(pts[i * pts.size() / max_points]);
+  return out;
+}
 
 size_t hausdorff_rank(size_t n, double fraction) {
   const auto k = static_cast<size_t>(std::ceil(fraction * static_cast<double>(n) - 1e-9));
@@ -70,56 +100,48 @@ std::optional<HausdorffMatch> best_translation(const std::vector<cv::Point>& mod
   const cv::Rect area(mb.x + tb.x - pad, mb.y + tb.y - pad, mb.width + tb.width - 1 + 2 * pad,
                       mb.height + tb.height - 1 + 2 * pad);
   const cv::Mat crop = edge_crop(edges, area);
-  cv::Mat near_edge;
-  cv::dilate(crop, near_edge, disk(max_distance));
 
-  const auto step = static_cast<ptrdiff_t>(near_edge.step1());
+  const auto step = static_cast<ptrdiff_t>(crop.step1());
   std::vector<ptrdiff_t> offsets(n);
   for (size_t i = 0; i < n; ++i) offsets[i] = (model[i].y - area.y) * step + (model[i].x - area.x);
   auto shift = [&](cv::Point g) { return static_cast<ptrdiff_t>(g.y) * step + g.x; };
 
-  // Pass 1: h_K(g) ≤ max_distance ⇔ at least k points on the dilated edges; reject early.
-  std::vector<cv::Point> passed;
-  const uchar* hit = near_edge.ptr<uchar>();
-  for (const cv::Point g : translations) {
-    const uchar* base = hit + shift(g);
-    size_t misses = 0;
-    bool ok = true;
-    for (const ptrdiff_t o : offsets)
-      if (!base[o] && ++misses > allowed_misses) {
-        ok = false;
-        break;
-      }
-    if (ok) passed.push_back(g);
-  }
-  if (passed.empty()) return std::nullopt;
-
-  // Pass 2: exact h_K from the Euclidean distance transform, branch and bound in search order.
-  cv::Mat no_edge = crop == 0, dist;
-  cv::distanceTransform(no_edge, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-  const float* d = dist.ptr<float>();
-  const size_t k = hausdorff_rank(n, fraction);
-  std::optional<HausdorffMatch> best;
-  std::vector<float> values(n);
-  for (const cv::Point g : passed) {
-    const float* base = d + shift(g);
-    if (best) {  // can it beat the best? at least k distances must be below it
-      const auto bound = static_cast<float>(best->distance);
-      size_t misses = 0;
-      bool ok = true;
-      for (const ptrdiff_t o : offsets)
-        if (!(base[o] < bound) && ++misses > allowed_misses) {
-          ok = false;
-          break;
-        }
-      if (!ok) continue;
+  // "h_K(g) ≤ √s" ⇔ at least k translated points on the edges dilated by the disk of radius √s;
+  // the candidates that pass, in search order, each rejected as soon as too many points missed.
+  auto passing = [&](const std::vector<cv::Point>& from, int level) {
+    cv::Mat dilated;
+    cv::dilate(crop, dilated, disk(std::sqrt(static_cast<double>(level))));
+    const uchar* hit = dilated.ptr<uchar>();
+    std::vector<cv::Point> out;
+    for (const cv::Point g : from)
+      if (hits_enough(hit + shift(g), offsets, allowed_misses)) out.push_back(g);
+    return out;
+  };
+  // On the pixel lattice h_K² is a sum of two squares: binary search over those levels ≤
+  // max_distance² for the smallest at which some translation passes. Low levels reject fastest,
+  // so the search starts in the middle over every translation, and the top level (the match
+  // test itself) is only tried when nothing passed below it. The translations kept are those
+  // passing at levels[hi]; the first of them is the one nearest the prediction.
+  const std::vector<int> levels = lattice_levels(max_distance);
+  std::vector<cv::Point> kept = translations;
+  bool found = false;
+  size_t lo = 0, hi = levels.size() - 1;
+  while (lo < hi) {
+    const size_t mid = (lo + hi) / 2;
+    auto at_mid = passing(kept, levels[mid]);
+    if (at_mid.empty()) {
+      lo = mid + 1;
+    } else {
+      kept = std::move(at_mid);
+      hi = mid;
+      found = true;
     }
-    for (size_t i = 0; i < n; ++i) values[i] = base[offsets[i]];
-    std::nth_element(values.begin(), values.begin() + static_cast<ptrdiff_t>(k - 1), values.end());
-    const double h = values[k - 1];
-    if (!best || h < best->distance) best = HausdorffMatch{g, h};
   }
-  return best;
+  if (!found) {
+    kept = passing(kept, levels[hi]);
+    if (kept.empty()) return std::nullopt;
+  }
+  return HausdorffMatch{kept.front(), std::sqrt(static_cast<double>(levels[hi]))};
 }
 
 std::vector<cv::Point> edge_points_near(const std::vector<cv::Point>& model, const cv::Mat& edges, const cv::Mat* mask,
@@ -163,6 +185,7 @@ NodeSpec TrackHausdorff::spec() {
       .integer("search", 16, 1, 200, "translations tried: |dx|, |dy| <= search around the prediction", true)
       .flag("predict", false, "predict with the last translation (constant velocity)", true)
       .integer("min_points", 20, 1, 100000, "smallest model that initialises or replaces the last one", true)
+      .integer("max_points", 800, 0, 1000000, "model points kept (evenly thinned; 0 = all): bounds the time", true)
       .integer("lost_after", 5, 1, 1000, "frames in a row without a match before person.lost", true)
       .event("person.lost", {"frames", "x", "y"}, "no match for more than lost_after frames in a row")
       .event("person.found", {"distance", "x", "y"}, "first match after person.lost");
@@ -174,6 +197,7 @@ void TrackHausdorff::read_dynamic(const Params& p) {
   search_ = p.get<int>("search");
   predict_ = p.get<bool>("predict");
   min_points_ = p.get<int>("min_points");
+  max_points_ = p.get<int>("max_points");
   lost_after_ = p.get<int>("lost_after");
 }
 
@@ -207,7 +231,7 @@ bool TrackHausdorff::initialise(const cv::Mat& edges, const std::array<int, 4>& 
   if (r.area() > 0) cv::findNonZero(edges(r), pts);
   if (pts.size() < static_cast<size_t>(min_points_)) return false;
   for (auto& p : pts) p += r.tl();
-  model_ = std::move(pts);
+  model_ = thin_out(std::move(pts), static_cast<size_t>(max_points_));
   velocity_ = {0, 0};
   misses_ = 0;
   lost_ = false;
@@ -289,7 +313,7 @@ void TrackHausdorff::process(Context& ctx) {
     misses_ = 0;
     lost_ = false;
     report(ctx, m);
-    if (next.size() >= static_cast<size_t>(min_points_)) model_ = std::move(next);
+    if (next.size() >= static_cast<size_t>(min_points_)) model_ = thin_out(std::move(next), static_cast<size_t>(max_points_));
     return;
   }
   ++misses_;

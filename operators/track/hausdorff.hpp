@@ -29,6 +29,9 @@
 //                        (constant velocity) instead of "where it was"
 //           min_points   (int 1..100000, default 20)  a model with fewer points is not updated
 //                        (the matched one is kept) and a region with fewer does not initialise
+//           max_points   (int 0..1000000, default 800, dynamic)  the model keeps at most this
+//                        many points, evenly thinned in raster order (0 = all): the search time
+//                        grows with the model, and a person at 640×480 gives thousands of edges
 //           lost_after   (int 1..1000, default 5)  frames in a row without a match before
 //                        person.lost
 // Events:   person.lost  {frames, x, y}: no match for more than lost_after frames in a row
@@ -36,11 +39,12 @@
 //
 // The search (DESIGN §14): "h_K(g) ≤ max_distance" holds exactly when at least k translated
 // model points land on the edge image dilated by the disk of radius max_distance, so a first
-// pass counts hits on that binary image per translation and stops a translation as soon as more
-// than n − k points have missed (early rejection). Translations that pass are ranked exactly
-// with a Euclidean distance transform of the same crop, nearest to the prediction first, and
-// each next one is again rejected as soon as it cannot beat the best so far. Ties go to the
-// translation nearest the prediction. Everything is computed on the crop around the model and
+// test counts hits on that binary image per translation and stops a translation as soon as more
+// than n − k points have missed (early rejection). On the pixel lattice h_K² is an integer sum
+// of two squares, so a binary search over those levels (dilations by disks of radius √s) finds
+// the exact minimum without a distance transform; low levels reject fastest, so the search
+// starts at a middle level over every translation. Ties go to the translation nearest the
+// prediction. Everything is computed on the crop around the model and
 // its search window only; pixels outside the frame hold no edge.
 
 #include <optional>
@@ -63,6 +67,8 @@ std::optional<HausdorffMatch> best_translation(const std::vector<cv::Point>& mod
 size_t hausdorff_rank(size_t n, double fraction);
 // Every translation with |dx|, |dy| ≤ radius around `centre`, nearest to it first (then by dy, dx).
 std::vector<cv::Point> spiral_translations(cv::Point centre, int radius);
+// At most max_points of pts, evenly spaced by index (0 = all).
+std::vector<cv::Point> thin_out(std::vector<cv::Point> pts, size_t max_points);
 // Eq. 3: edge pixels (non-zero in `edges`, and in `mask` when given) within `delta` of a model point.
 std::vector<cv::Point> edge_points_near(const std::vector<cv::Point>& model, const cv::Mat& edges,
                                         const cv::Mat* mask, double delta);
@@ -91,7 +97,7 @@ class TrackHausdorff final : public Node {
 
   std::optional<std::array<int, 4>> start_region_;
   double fraction_ = 0.8, max_distance_ = 4, delta_ = 2;
-  int search_ = 16, min_points_ = 20, lost_after_ = 5;
+  int search_ = 16, min_points_ = 20, max_points_ = 800, lost_after_ = 5;
   bool predict_ = false;
 
   std::vector<cv::Point> model_;  // edge pixels of the last match, frame coordinates

@@ -24,3 +24,8 @@ endforeach()
 fovea_benchmark(bench_render)
 target_link_libraries(bench_render PRIVATE fovea_hw)
 target_compile_definitions(bench_render PRIVATE FOVEA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The contour tracker (issue 7) beside OpenCV's Canny + distance transform; TUD-Campus frames.
+fovea_benchmark(bench_hausdorff)
+target_link_libraries(bench_hausdorff PRIVATE opencv_videoio)
+target_compile_definitions(bench_hausdorff PRIVATE FOVEA_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")

@@ -55,20 +55,16 @@ double reference_hk(const std::vector<cv::Point>& model, const std::vector<doubl
   return d[ops::hausdorff_rank(model.size(), fraction) - 1];
 }
 
-// The frame of the known-translation test: the model moved by (7, −3), 20 % of its points gone,
-// a fifth of the rest displaced by one pixel, and 400 clutter pixels.
+// The frame of the known-translation test: the model moved by `g` with 20 % of its points gone
+// and 400 clutter pixels.
 std::vector<cv::Point> moved_with_clutter(const std::vector<cv::Point>& model, cv::Point g, uint32_t seed) {
   std::mt19937 rng(seed);
   std::vector<cv::Point> kept = model;
   std::shuffle(kept.begin(), kept.end(), rng);
-  kept.resize(model.size() * 8 / 10);
+  kept.resize(model.size() - model.size() / 5);
   std::vector<cv::Point> out;
-  std::uniform_int_distribution<int> coin(0, 4), step(-1, 1), x(0, kW - 1), y(0, kH - 1);
-  for (auto p : kept) {
-    p += g;
-    if (coin(rng) == 0) p += cv::Point(step(rng), step(rng));
-    out.push_back(p);
-  }
+  std::uniform_int_distribution<int> x(0, kW - 1), y(0, kH - 1);
+  for (auto p : kept) out.push_back(p + g);
   for (int i = 0; i < 400; ++i) out.emplace_back(x(rng), y(rng));
   // Deduplicate (several clutter pixels may fall on one): the image is a set.
   std::sort(out.begin(), out.end(), [](cv::Point a, cv::Point b) { return a.y != b.y ? a.y < b.y : a.x < b.x; });
@@ -83,41 +79,62 @@ json region_of(const std::vector<cv::Point>& pts, int grow = 2) {
   return {r.x - grow, r.y - grow, r.width + 2 * grow, r.height + 2 * grow};
 }
 
+// Brute force over every translation of the window: the minimum h_K and every translation at it.
+struct Reference {
+  double best = 1e9;
+  std::vector<cv::Point> at;
+};
+Reference reference_minimum(const std::vector<cv::Point>& model, const std::vector<cv::Point>& image, int search,
+                            double fraction) {
+  const auto nearest = nearest_distance(image);
+  Reference r;
+  for (const cv::Point g : ops::spiral_translations({0, 0}, search)) {
+    const double h = reference_hk(model, nearest, g, fraction);
+    if (h < r.best - 1e-9) r = {h, {g}};
+    else if (h < r.best + 1e-9) r.at.push_back(g);
+  }
+  return r;
+}
+
+json track_two_frames(const std::vector<cv::Point>& model, const std::vector<cv::Point>& image, int search,
+                      double fraction, Blobs* blobs = nullptr) {
+  NodeHarness h(builtin_registry(), "track.hausdorff",
+                {{"region", region_of(model)}, {"search", search}, {"fraction", fraction}, {"max_distance", 4}});
+  h.push("edges", frame_of(model));
+  EXPECT_TRUE(h.step()) << h.error();
+  EXPECT_EQ(tracker(h).model().size(), model.size());
+  h.push("edges", frame_of(image));
+  EXPECT_TRUE(h.step()) << h.error();
+  if (blobs) *blobs = *h.out<Blobs>("blobs");
+  return h.out<JsonValue>("distance")->value;
+}
+
 TEST(TrackHausdorff, FindsTheKnownTranslationWithTheReferenceDistance) {
   const std::vector<cv::Point> model = person_shape({90, 80});
   const cv::Point truth(7, -3);
   const auto image = moved_with_clutter(model, truth, 7);
   constexpr int kSearch = 10;
-  constexpr double kFraction = 0.8;
 
-  // Brute force over every translation of the window: the unique minimum is the truth.
-  const auto nearest = nearest_distance(image);
-  double best = 1e9, second = 1e9;
-  cv::Point arg;
-  for (const cv::Point g : ops::spiral_translations({0, 0}, kSearch)) {
-    const double h = reference_hk(model, nearest, g, kFraction);
-    if (h < best) second = best, best = h, arg = g;
-    else second = std::min(second, h);
-  }
-  ASSERT_EQ(arg, truth);
-  ASSERT_GT(best, 0.5);  // the displaced points make the K-th distance a real value
-  ASSERT_LT(best, second);
-
-  NodeHarness h(builtin_registry(), "track.hausdorff",
-                {{"region", region_of(model)}, {"search", kSearch}, {"fraction", kFraction}, {"max_distance", 4}});
-  h.push("edges", frame_of(model));
-  ASSERT_TRUE(h.step()) << h.error();
-  ASSERT_EQ(tracker(h).model().size(), model.size());
-  h.push("edges", frame_of(image));
-  ASSERT_TRUE(h.step()) << h.error();
-  const json& d = h.out<JsonValue>("distance")->value;
+  // K = 0.8 with 20 % of the points gone: the truth is the one translation at the minimum.
+  const Reference ref = reference_minimum(model, image, kSearch, 0.8);
+  ASSERT_EQ(ref.at, std::vector<cv::Point>{truth});
+  Blobs blobs;
+  json d = track_two_frames(model, image, kSearch, 0.8, &blobs);
   EXPECT_TRUE(d["found"].get<bool>());
   EXPECT_EQ(d["translation"], json::array({truth.x, truth.y}));
-  EXPECT_NEAR(d["distance"].get<double>(), best, 1e-4);
-  const Blobs* blobs = h.out<Blobs>("blobs");
-  ASSERT_EQ(blobs->size(), 1U);
+  EXPECT_NEAR(d["distance"].get<double>(), ref.best, 1e-9);
+  ASSERT_EQ(blobs.size(), 1U);
   const cv::Rect r = cv::boundingRect(model) + truth;
-  EXPECT_EQ(blobs->at(0).bbox, (std::array<int, 4>{r.x, r.y, r.width, r.height}));
+  EXPECT_EQ(blobs[0].bbox, (std::array<int, 4>{r.x, r.y, r.width, r.height}));
+
+  // K = 0.95 ranks missing points too: the minimum is a real distance (to the nearest kept
+  // neighbour), still at the truth only.
+  const Reference ref95 = reference_minimum(model, image, kSearch, 0.95);
+  ASSERT_EQ(ref95.at, std::vector<cv::Point>{truth});
+  ASSERT_GT(ref95.best, 0.5);
+  d = track_two_frames(model, image, kSearch, 0.95);
+  EXPECT_EQ(d["translation"], json::array({truth.x, truth.y}));
+  EXPECT_NEAR(d["distance"].get<double>(), ref95.best, 1e-9);
 }
 
 TEST(TrackHausdorff, SearchEqualsBruteForceOnRandomSets) {
