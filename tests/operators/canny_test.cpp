@@ -40,7 +40,7 @@ TEST(EdgeCanny, MatchesOpenCvOnTheWholeFrame) {
   ASSERT_EQ(edges.type(), CV_8UC1);
   EXPECT_EQ(cv::norm(edges, expected, cv::NORM_INF), 0);
   // The outline of both rectangles, nothing inside them.
-  EXPECT_GT(cv::countNonZero(edges), 2 * (30 + 40) + 2 * (30 + 30));
+  EXPECT_GE(cv::countNonZero(edges), (2 * (30 + 40) - 4) + (2 * (30 + 30) - 4));  // both perimeters
   EXPECT_EQ(cv::countNonZero(edges(cv::Rect(15, 15, 20, 30))), 0);
 }
 
@@ -57,10 +57,11 @@ TEST(EdgeCanny, L2NormAndApertureAreParameters) {
   cv::Canny(grey, expected, 100, 300, 5, true);
   const cv::Mat edges = run_canny({{"low", 100}, {"high", 300}, {"aperture", 5}, {"l2", true}}, grey);
   EXPECT_EQ(cv::norm(edges, expected, cv::NORM_INF), 0);
-  // Thresholds are magnitudes in both norms: a step of 180 grey levels passes a high of 300
-  // with the 3x3 Sobel (magnitude 4·180) but not a high of 800.
+  // Thresholds are magnitudes in both norms (OpenCV squares them for l2): steps of 180 and 200
+  // grey levels give 3x3 Sobel magnitudes of 4·180 on a side up to √2·4·200 ≈ 1131 at a corner,
+  // so a high of 300 finds edges and a high of 1200 none.
   EXPECT_GT(cv::countNonZero(run_canny({{"low", 100}, {"high", 300}, {"l2", true}}, grey)), 0);
-  EXPECT_EQ(cv::countNonZero(run_canny({{"low", 800}, {"high", 800}, {"l2", true}}, grey)), 0);
+  EXPECT_EQ(cv::countNonZero(run_canny({{"low", 1200}, {"high", 1200}, {"l2", true}}, grey)), 0);
 }
 
 TEST(EdgeCanny, RoiLimitsEdgesToTheGrownFirstBlob) {
