@@ -19,11 +19,13 @@ namespace {
 
 constexpr int kFrames = 12;
 
-// A static scene: a textured grey background and a "person" (a bright box with a darker stripe
+// A static scene: a grey background textured at the sides and a "person" (a bright box with a darker stripe
 // and a head circle) at (60, 30, 40, 70); its id 1 has a box in every frame, id 2 in three only.
 void write_sequence(const std::filesystem::path& dir) {
   cv::Mat frame(120, 160, CV_8UC3, cv::Scalar(60, 70, 80));
-  for (int x = 0; x < 160; x += 20) cv::line(frame, {x, 0}, {x + 10, 119}, cv::Scalar(90, 90, 90), 1);
+  // Texture away from the person: edges next to the model would join it (eq. 3 without a mask).
+  for (int x = 0; x < 160; x += 10)
+    if (x < 45 || x > 115) cv::line(frame, {x, 0}, {x + 5, 119}, cv::Scalar(90, 90, 90), 1);
   cv::rectangle(frame, cv::Rect(60, 45, 40, 55), cv::Scalar(30, 30, 200), cv::FILLED);
   cv::rectangle(frame, cv::Rect(60, 65, 40, 8), cv::Scalar(200, 200, 200), cv::FILLED);
   cv::circle(frame, {80, 37}, 8, cv::Scalar(150, 180, 220), cv::FILLED);
