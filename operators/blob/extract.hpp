@@ -1,0 +1,65 @@
+#pragma once
+// blob.extract — connected regions of colour masks with the paper's shape features (§3.2,
+// DESIGN §13).
+//
+// Inputs:   masks (mask, trigger)  named 0/255 masks (color.threshold, morph.filter)
+// Outputs:  blobs (blobs)          the regions of every mask, largest first
+// Params:   min_size     (int ≥ 1, default 20, dynamic)  smallest blob kept (pixels)
+//           max_size     (int ≥ 0, default 0 = no limit, dynamic)  largest blob kept (pixels)
+//           max_blobs    (int ≥ 0, default 0 = all, dynamic)  keep the largest N over all masks
+//           connectivity (4|8, default 8)
+//           robot        (path, default "")  robot description (graphs/robots/b21.json): with
+//                        it, frames whose pose has a tilt get `realsize`
+//           camera       (left|right, default left)  the camera of the robot the masks come from
+// Events:   none
+//
+// Features of a blob of N pixels (x right, y down, pixel centres at integer coordinates):
+// * size = N; bbox = [x, y, w, h]; centroid = mean of the pixel coordinates;
+// * second central moments of the pixels taken as unit squares: μ20 = var(x) + 1/12,
+//   μ02 = var(y) + 1/12, μ11 = cov(x, y); λ1 ≥ λ2 their eigenvalues;
+// * eccentricity = √(λ1/λ2), the major/minor axis ratio (1 = round; a w×h rectangle gives w/h,
+//   a single pixel 1, a one-pixel line of length n gives n — never infinite);
+// * theta = ½·atan2(2μ11, μ20 − μ02) ∈ (−π/2, π/2]: the major axis' angle from the image x axis,
+//   positive towards +y (clockwise on screen); 0 for round blobs;
+// * fill = w·h / N (≥ 1; 4/π for a disc); color = the mask's name;
+// * realsize (m²) = N · pixel_area_at(d): the area the blob covers on a plane facing the camera at
+//   the depth d of the floor point seen by the blob's bottom-centre pixel (where an object resting
+//   on the floor touches it). Absent without a robot, without a tilt in the frame's pose, or when
+//   that pixel looks above the horizon. Wrong for objects not resting on the floor (on a table).
+// Moments come from one pass over the label image of connectedComponentsWithStats, accumulated
+// only for the labels that pass the size filters. Label numbers depend on OpenCV's thread count
+// (DESIGN §14), so they are never exposed: blobs are sorted by size (descending), then bbox y, x,
+// w, h, then mask order, then centroid.
+
+#include <optional>
+
+#include "engine/node.hpp"
+#include "robot/robot_description.hpp"
+
+namespace fovea::ops {
+
+struct BlobLimits {
+  int min_size = 1, max_size = 0, max_blobs = 0;  // 0 = no limit
+  int connectivity = 8;
+};
+
+// The features of every blob of `masks`, sorted and limited as above (no realsize).
+Blobs extract_blobs(const Masks& masks, const BlobLimits& limits);
+
+class BlobExtract final : public Node {
+ public:
+  static constexpr In<Masks> kMasks{0};
+  static constexpr Out<Blobs> kBlobs{0};
+  static NodeSpec spec();
+
+  void configure(const Params& p) override;
+  void update(const Params& p) override;
+  void process(Context& ctx) override;
+
+ private:
+  BlobLimits limits_;
+  std::optional<RobotDescription> robot_;
+  int camera_ = 0;
+};
+
+}  // namespace fovea::ops

@@ -1,0 +1,211 @@
+// blob.extract: the features of synthetic shapes (disc, axis-aligned and rotated rectangles and
+// ellipses, single pixels and lines), size filters and max_blobs, a sort order that does not
+// depend on OpenCV's thread count, and realsize of a board of known area standing on the floor,
+// rendered through the robot's camera geometry.
+
+#include <cmath>
+#include <numbers>
+
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "operator_test_support.hpp"
+#include "robot/camera_geometry.hpp"
+
+namespace fovea::testing {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+Blobs extract(const Masks& masks, json params = json::object()) {
+  NodeHarness h(builtin_registry(), "blob.extract", std::move(params));
+  h.push("masks", masks);
+  EXPECT_TRUE(h.step()) << h.error();
+  const Blobs* b = h.out<Blobs>("blobs");
+  return b ? *b : Blobs{};
+}
+
+cv::Mat blank(int w = 320, int h = 240) { return cv::Mat(h, w, CV_8UC1, cv::Scalar(0)); }
+
+Blob only_blob(const cv::Mat& mask, const std::string& name = "red") {
+  const Blobs b = extract({{name, mask}}, {{"min_size", 1}});
+  EXPECT_EQ(b.size(), 1u);
+  return b.empty() ? Blob{} : b[0];
+}
+
+TEST(BlobExtract, DiscIsRoundAndFillsFourOverPi) {
+  cv::Mat m = blank();
+  cv::circle(m, {100, 80}, 30, 255, cv::FILLED, cv::LINE_8);
+  const Blob b = only_blob(m);
+  EXPECT_EQ(b.color, "red");
+  EXPECT_EQ(b.bbox, (std::array<int, 4>{70, 50, 61, 61}));
+  EXPECT_EQ(b.size, cv::countNonZero(m));
+  EXPECT_NEAR(b.size, kPi * 30 * 30, 0.03 * kPi * 900);
+  EXPECT_NEAR(b.centroid[0], 100, 1e-9);  // symmetric raster
+  EXPECT_NEAR(b.centroid[1], 80, 1e-9);
+  EXPECT_NEAR(b.eccentricity, 1, 0.01);
+  EXPECT_NEAR(b.fill, 4 / kPi, 0.03);
+  EXPECT_FALSE(b.realsize);
+}
+
+TEST(BlobExtract, AxisAlignedRectangle) {
+  cv::Mat m = blank();
+  m(cv::Rect(10, 30, 40, 10)).setTo(255);
+  const Blob b = only_blob(m);
+  EXPECT_EQ(b.size, 400);
+  EXPECT_EQ(b.bbox, (std::array<int, 4>{10, 30, 40, 10}));
+  EXPECT_DOUBLE_EQ(b.centroid[0], 29.5);
+  EXPECT_DOUBLE_EQ(b.centroid[1], 34.5);
+  EXPECT_NEAR(b.eccentricity, 4, 1e-9);  // unit-square pixels: exactly w / h
+  EXPECT_NEAR(b.theta, 0, 1e-12);
+  EXPECT_DOUBLE_EQ(b.fill, 1);
+  m.setTo(0);
+  m(cv::Rect(10, 30, 10, 40)).setTo(255);  // upright: the major axis along y
+  EXPECT_NEAR(only_blob(m).theta, kPi / 2, 1e-12);
+}
+
+TEST(BlobExtract, RotatedEllipseGivesItsAngle) {
+  for (double deg : {30.0, -45.0, 70.0}) {
+    cv::Mat m = blank();
+    // cv::ellipse turns clockwise on screen, towards +y: the sign theta uses.
+    cv::ellipse(m, {160, 120}, {60, 15}, deg, 0, 360, 255, cv::FILLED, cv::LINE_8);
+    const Blob b = only_blob(m);
+    EXPECT_NEAR(b.theta, deg * kPi / 180, 0.01) << deg;
+    EXPECT_NEAR(b.eccentricity, 4, 0.1) << deg;
+    EXPECT_GT(b.fill, 1) << deg;
+  }
+}
+
+TEST(BlobExtract, SinglePixelsAndLinesHaveFiniteFeatures) {
+  cv::Mat m = blank(40, 40);
+  m.at<uchar>(5, 7) = 255;
+  Blob b = only_blob(m);
+  EXPECT_EQ(b.size, 1);
+  EXPECT_DOUBLE_EQ(b.eccentricity, 1);
+  EXPECT_DOUBLE_EQ(b.theta, 0);
+  EXPECT_DOUBLE_EQ(b.fill, 1);
+  m.setTo(0);
+  m(cv::Rect(20, 3, 1, 7)).setTo(255);  // collinear: m00 of the line would be 0 for cv::moments
+  b = only_blob(m);
+  EXPECT_NEAR(b.eccentricity, 7, 1e-9);
+  EXPECT_NEAR(b.theta, kPi / 2, 1e-12);
+  m.setTo(0);
+  cv::line(m, {2, 2}, {12, 12}, 255, 1, cv::LINE_8);  // diagonal, 11 pixels
+  b = only_blob(m);
+  EXPECT_NEAR(b.theta, kPi / 4, 1e-9);
+  EXPECT_TRUE(std::isfinite(b.eccentricity));
+  EXPECT_GT(b.eccentricity, 10);
+}
+
+TEST(BlobExtract, SizeFiltersAndMaxBlobsLargestFirst) {
+  cv::Mat red = blank(), blue = blank();
+  red(cv::Rect(0, 0, 10, 10)).setTo(255);    // 100
+  red(cv::Rect(50, 0, 5, 5)).setTo(255);     // 25
+  red(cv::Rect(100, 0, 2, 2)).setTo(255);    // 4
+  blue(cv::Rect(0, 100, 20, 10)).setTo(255);  // 200
+  blue(cv::Rect(50, 100, 7, 7)).setTo(255);   // 49
+  const Masks masks{{"red", red}, {"blue", blue}};
+  Blobs b = extract(masks, {{"min_size", 1}});
+  ASSERT_EQ(b.size(), 5u);
+  std::vector<double> sizes;
+  for (const auto& x : b) sizes.push_back(x.size);
+  EXPECT_EQ(sizes, (std::vector<double>{200, 100, 49, 25, 4}));
+  EXPECT_EQ(b[0].color, "blue");
+  b = extract(masks, {{"min_size", 5}, {"max_size", 150}});
+  ASSERT_EQ(b.size(), 3u);
+  EXPECT_EQ(b[0].size, 100);
+  EXPECT_EQ(b[2].size, 25);
+  b = extract(masks, {{"min_size", 1}, {"max_blobs", 2}});
+  ASSERT_EQ(b.size(), 2u);
+  EXPECT_EQ(b[1].size, 100);
+  // The default minimum is 20 pixels; an empty mask gives nothing.
+  EXPECT_EQ(extract(masks).size(), 4u);
+  EXPECT_TRUE(extract({{"red", blank()}, {"none", cv::Mat()}}).empty());
+}
+
+TEST(BlobExtract, SizeLimitsChangeWhileActive) {
+  NodeHarness h(builtin_registry(), "blob.extract");
+  cv::Mat m = blank();
+  m(cv::Rect(0, 0, 4, 4)).setTo(255);
+  h.push("masks", Masks{{"red", m}});
+  ASSERT_TRUE(h.step());
+  EXPECT_TRUE(h.out<Blobs>("blobs")->empty());
+  h.set_param("min_size", 10);
+  h.push("masks", Masks{{"red", m}});
+  ASSERT_TRUE(h.step());
+  EXPECT_EQ(h.out<Blobs>("blobs")->size(), 1u);
+}
+
+TEST(BlobExtract, OrderDoesNotDependOnOpenCVThreads) {
+  // Many equal-sized squares over a frame large enough for OpenCV's parallel labelling.
+  cv::Mat a(960, 1280, CV_8UC1, cv::Scalar(0)), b = a.clone();
+  cv::RNG rng(13);
+  for (int i = 0; i < 300; ++i) {
+    cv::Mat& m = i % 2 ? a : b;
+    const int s = 4 + (i % 3) * 2;
+    m(cv::Rect(rng.uniform(0, 1270 - s), rng.uniform(0, 950 - s), s, s)).setTo(255);
+  }
+  const Masks masks{{"a", a}, {"b", b}};
+  const int threads = cv::getNumThreads();
+  cv::setNumThreads(1);
+  const Blobs one = extract(masks, {{"min_size", 1}, {"max_blobs", 100}});
+  cv::setNumThreads(4);
+  const Blobs four = extract(masks, {{"min_size", 1}, {"max_blobs", 100}});
+  cv::setNumThreads(threads);
+  ASSERT_EQ(one.size(), 100u);
+  ASSERT_EQ(four.size(), one.size());
+  for (size_t i = 0; i < one.size(); ++i) EXPECT_EQ(to_json(one[i]), to_json(four[i])) << i;
+  for (size_t i = 1; i < one.size(); ++i) EXPECT_GE(one[i - 1].size, one[i].size);
+}
+
+// A board of w × h metres standing on the floor, facing the camera (its plane perpendicular to
+// the optical axis, its bottom edge on the floor through `foot`), rendered through pixel_ray.
+cv::Mat render_board(const CameraView& view, const Eigen::Vector3d& foot, double w, double h, cv::Size size) {
+  const Eigen::Matrix3d R = view.optical_to_world.linear();
+  const Eigen::Vector3d n = R.col(2), right = R.col(0), down = R.col(1), c = camera_centre(view);
+  cv::Mat m(size, CV_8UC1, cv::Scalar(0));
+  for (int v = 0; v < size.height; ++v)
+    for (int u = 0; u < size.width; ++u) {
+      const Eigen::Vector3d d = pixel_ray(view, u, v);
+      const Eigen::Vector3d p = c + d * (n.dot(foot - c) / n.dot(d)) - foot;
+      if (std::abs(p.dot(right)) <= w / 2 && -p.dot(down) >= 0 && -p.dot(down) <= h) m.at<uchar>(v, u) = 255;
+    }
+  return m;
+}
+
+TEST(BlobExtract, RealsizeOfABoardStandingOnTheFloor) {
+  const std::string robot_file = FOVEA_SOURCE_DIR "/graphs/robots/b21.json";
+  RobotDescription robot;
+  ASSERT_TRUE(load_robot_description(robot_file, robot).empty());
+  NodeHarness h(builtin_registry(), "blob.extract", {{"robot", robot_file}, {"min_size", 1}});
+  for (double tilt : {-0.35, -0.6}) {
+    auto meta = std::make_shared<WaveMeta>();
+    meta->pose.tilt = tilt;
+    meta->pose.pan = 0.2;
+    auto view = camera_view(robot, meta->pose);
+    ASSERT_TRUE(view);
+    const auto foot = floor_point(*view, robot.left.width / 2.0, robot.left.height * 0.8);
+    ASSERT_TRUE(foot);
+    const cv::Mat board = render_board(*view, *foot, 0.4, 0.3, {robot.left.width, robot.left.height});
+    h.push_packet("masks", Packet::make<Masks>(meta, Masks{{"white", board}}));
+    ASSERT_TRUE(h.step()) << h.error();
+    const Blobs& b = *h.out<Blobs>("blobs");
+    ASSERT_EQ(b.size(), 1u);
+    ASSERT_TRUE(b[0].realsize);
+    EXPECT_NEAR(*b[0].realsize, 0.12, 0.12 * 0.03) << "tilt " << tilt;
+  }
+  // Without a tilt in the pose there is no view, so no realsize.
+  cv::Mat m = blank();
+  m(cv::Rect(0, 0, 10, 10)).setTo(255);
+  h.push("masks", Masks{{"red", m}});
+  ASSERT_TRUE(h.step());
+  EXPECT_FALSE(h.out<Blobs>("blobs")->at(0).realsize);
+}
+
+TEST(BlobExtract, BadRobotDescriptionIsAConfigError) {
+  auto make = [] { NodeHarness h(builtin_registry(), "blob.extract", {{"robot", "/nonexistent/robot.json"}}); };
+  EXPECT_THROW(make(), ConfigError);
+}
+
+}  // namespace
+}  // namespace fovea::testing
