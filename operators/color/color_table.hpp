@@ -39,7 +39,7 @@ struct ColorRule {
 struct ColorTable {
   std::string file, doc;
   int version = 1;
-  std::vector<ColorRule> colors;  // in file order
+  std::vector<ColorRule> colors;  // in name order (JSON objects have no order)
   const ColorRule* find(const std::string& name) const;
   std::string names() const;  // "red, green, ..." for messages
 };
@@ -49,7 +49,8 @@ inline constexpr const char* kNoColor = "nocolor";
 
 Diagnostics load_color_table(const std::filesystem::path& file, ColorTable& out);
 
-// The rules for the requested names, in request order; `nocolor` expands to the whole table.
+// The rules for the requested names, in request order; `nocolor` expands to the whole table (in
+// name order).
 // A name asked for twice counts once. An unknown name is a diagnostic at `pointer`/index (a
 // parameter pointer, no file) whose message names the table file.
 std::vector<ColorRule> select_colors(const ColorTable& table, const std::vector<std::string>& names,

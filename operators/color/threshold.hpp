@@ -6,7 +6,7 @@
 // Outputs:  masks (mask)            one mono8 mask (255 = the pixel has the colour) per colour,
 //                                   named after it, in the order of `colors`
 // Params:   colors (string list, default ["nocolor"])  colour names of the table; "nocolor" =
-//                                   every colour of the table
+//                                   every colour of the table, in name order
 //           table  (path, default graphs/models/colors.json)  the colour table
 //                                   (operators/color/color_table.hpp). Relative paths given in a
 //                                   graph resolve against the graph's folder; the default, left

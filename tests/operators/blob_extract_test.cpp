@@ -35,14 +35,14 @@ Blob only_blob(const cv::Mat& mask, const std::string& name = "red") {
 
 TEST(BlobExtract, DiscIsRoundAndFillsFourOverPi) {
   cv::Mat m = blank();
-  cv::circle(m, {100, 80}, 30, 255, cv::FILLED, cv::LINE_8);
+  cv::circle(m, {160, 120}, 80, 255, cv::FILLED, cv::LINE_8);
   const Blob b = only_blob(m);
   EXPECT_EQ(b.color, "red");
-  EXPECT_EQ(b.bbox, (std::array<int, 4>{70, 50, 61, 61}));
+  EXPECT_EQ(b.bbox, (std::array<int, 4>{80, 40, 161, 161}));
   EXPECT_EQ(b.size, cv::countNonZero(m));
-  EXPECT_NEAR(b.size, kPi * 30 * 30, 0.03 * kPi * 900);
-  EXPECT_NEAR(b.centroid[0], 100, 1e-9);  // symmetric raster
-  EXPECT_NEAR(b.centroid[1], 80, 1e-9);
+  EXPECT_NEAR(b.size, kPi * 80 * 80, 0.02 * kPi * 6400);
+  EXPECT_NEAR(b.centroid[0], 160, 1e-9);  // symmetric raster
+  EXPECT_NEAR(b.centroid[1], 120, 1e-9);
   EXPECT_NEAR(b.eccentricity, 1, 0.01);
   EXPECT_NEAR(b.fill, 4 / kPi, 0.03);
   EXPECT_FALSE(b.realsize);
@@ -159,13 +159,15 @@ TEST(BlobExtract, OrderDoesNotDependOnOpenCVThreads) {
 }
 
 // A board of w × h metres standing on the floor, facing the camera (its plane perpendicular to
-// the optical axis, its bottom edge on the floor through `foot`), rendered through pixel_ray.
-cv::Mat render_board(const CameraView& view, const Eigen::Vector3d& foot, double w, double h, cv::Size size) {
+// the optical axis, its bottom edge on the floor through `foot`), rendered through pixel_ray
+// inside `window` (the rest of the frame stays empty: unoptimised Eigen is slow per pixel).
+cv::Mat render_board(const CameraView& view, const Eigen::Vector3d& foot, double w, double h, cv::Size size,
+                     cv::Rect window) {
   const Eigen::Matrix3d R = view.optical_to_world.linear();
   const Eigen::Vector3d n = R.col(2), right = R.col(0), down = R.col(1), c = camera_centre(view);
   cv::Mat m(size, CV_8UC1, cv::Scalar(0));
-  for (int v = 0; v < size.height; ++v)
-    for (int u = 0; u < size.width; ++u) {
+  for (int v = window.y; v < window.y + window.height; ++v)
+    for (int u = window.x; u < window.x + window.width; ++u) {
       const Eigen::Vector3d d = pixel_ray(view, u, v);
       const Eigen::Vector3d p = c + d * (n.dot(foot - c) / n.dot(d)) - foot;
       if (std::abs(p.dot(right)) <= w / 2 && -p.dot(down) >= 0 && -p.dot(down) <= h) m.at<uchar>(v, u) = 255;
@@ -186,7 +188,11 @@ TEST(BlobExtract, RealsizeOfABoardStandingOnTheFloor) {
     ASSERT_TRUE(view);
     const auto foot = floor_point(*view, robot.left.width / 2.0, robot.left.height * 0.8);
     ASSERT_TRUE(foot);
-    const cv::Mat board = render_board(*view, *foot, 0.4, 0.3, {robot.left.width, robot.left.height});
+    const cv::Rect window(180, 180, 280, 230);
+    const cv::Mat board = render_board(*view, *foot, 0.4, 0.3, {robot.left.width, robot.left.height}, window);
+    cv::Mat inner = board.clone();
+    inner(window + cv::Point(1, 1) - cv::Size(2, 2)).setTo(0);
+    ASSERT_EQ(cv::countNonZero(inner), 0) << "the board reaches the window's border";
     h.push_packet("masks", Packet::make<Masks>(meta, Masks{{"white", board}}));
     ASSERT_TRUE(h.step()) << h.error();
     const Blobs& b = *h.out<Blobs>("blobs");

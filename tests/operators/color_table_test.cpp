@@ -105,7 +105,7 @@ TEST(ColorTable, SelectExpandsNocolorAndRejectsUnknownNames) {
   EXPECT_TRUE(d.empty());
   ASSERT_EQ(all.size(), 13u);  // red once
   EXPECT_EQ(all[0].name, "red");
-  EXPECT_EQ(all[1].name, t.colors[1].name);
+  EXPECT_EQ(all[1].name, "black");  // then the table in name order, red left out
   select_colors(t, {"red", "purple"}, "colors", d);
   ASSERT_EQ(d.size(), 1u);
   EXPECT_EQ(d[0].pointer, "colors/1");

@@ -53,12 +53,12 @@ TEST(ColorThreshold, EachSwatchLandsInItsOwnMaskOnly) {
   for (const auto& s : kSwatches) px.push_back(bgr(s.r, s.g, s.b));
   const Masks masks = segment(row_of(px), json::array({"nocolor"}));
   ASSERT_EQ(masks.size(), std::size(kSwatches));
-  for (size_t c = 0; c < masks.size(); ++c) {
-    EXPECT_EQ(masks[c].name, kSwatches[c].color);  // table order
-    ASSERT_EQ(masks[c].mask.type(), CV_8UC1);
+  for (size_t c = 0; c + 1 < masks.size(); ++c) EXPECT_LT(masks[c].name, masks[c + 1].name);  // name order
+  for (const auto& m : masks) {
+    ASSERT_EQ(m.mask.type(), CV_8UC1);
     for (size_t i = 0; i < px.size(); ++i)
-      EXPECT_EQ(masks[c].mask.at<uchar>(0, static_cast<int>(i)), i == c ? 255 : 0)
-          << "mask " << masks[c].name << ", swatch " << kSwatches[i].color;
+      EXPECT_EQ(m.mask.at<uchar>(0, static_cast<int>(i)), m.name == kSwatches[i].color ? 255 : 0)
+          << "mask " << m.name << ", swatch " << kSwatches[i].color;
   }
 }
 
