@@ -24,3 +24,7 @@ endforeach()
 fovea_benchmark(bench_render)
 target_link_libraries(bench_render PRIVATE fovea_hw)
 target_compile_definitions(bench_render PRIVATE FOVEA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Colour threshold and blob extraction (issue 6); the colour table comes from graphs/models/.
+fovea_benchmark(bench_color_threshold)
+target_compile_definitions(bench_color_threshold PRIVATE FOVEA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,297 @@
+// bench_color_threshold — color.threshold's per-pixel test and the segmentation part of the
+// search graph (color.threshold → blob.extract), each beside same-run baselines.
+//
+// Bandwidth (bytes of the 640×480 BGR frame per second, bytes_per_second):
+//   BM_Copy         Mat::copyTo of the frame into a preallocated Mat (the memory-bandwidth baseline)
+//   BM_Memcpy       std::memcpy of the same bytes
+//   BM_Threshold    threshold_colors, 4 colours (red, green, blue, yellow), vector path
+//   BM_ThresholdScalar  the same with the scalar reference
+//   BM_InRange      cv::inRange, 4 RGB boxes on the same frame (OpenCV's own per-pixel test)
+// Segmentation (ms_per_frame, cv::setNumThreads(1) and one graph thread, 64 frames per run):
+//   BM_SegmentGraph  bench.frames → color.threshold (4 colours) → blob.extract (min_size 20,
+//                    max_blobs 20) → bench.count_blobs, through the runtime
+//   BM_SegmentDirect the two operators' functions called in a loop (threshold_colors,
+//                    extract_blobs): the nodes' work without the engine
+//   BM_SegmentLoop   the same work by hand: threshold_colors, then per mask
+//                    connectedComponentsWithStats and cv::moments (binaryImage) of each kept
+//                    component's pixels in its box, the 20 largest over all masks
+// Both count blobs and add up their sizes; the run fails if they disagree.
+
+#include <cstring>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <atomic>
+#include <string>
+#include <vector>
+
+#include "engine/registry.hpp"
+#include "engine/runtime.hpp"
+#include "operators/blob/extract.hpp"
+#include "operators/color/threshold.hpp"
+#include "operators/register.hpp"
+#include "tests/bench/bench_support.hpp"
+
+namespace fovea::bench {
+namespace {
+
+constexpr int kDistinctFrames = 8;
+constexpr int64_t kFrames = 64;
+constexpr int kMinSize = 20, kMaxBlobs = 20;
+const std::vector<std::string> kColors{"red", "green", "blue", "yellow"};
+const std::string kTable = FOVEA_SOURCE_DIR "/graphs/models/colors.json";
+
+// Scenes of balls and boxes in the simulator's colours (and distractors) on a grey-beige
+// gradient, with Gaussian noise (σ = 8): specks and fragments for the size filter.
+const std::vector<cv::Mat>& frames() {
+  static const std::vector<cv::Mat> all = [] {
+    const cv::Scalar paint[] = {{30, 30, 210}, {60, 170, 40}, {200, 70, 35}, {40, 210, 235},
+                                {30, 130, 240}, {185, 210, 220}, {128, 128, 128}};
+    cv::RNG rng(6);
+    std::vector<cv::Mat> out;
+    for (int f = 0; f < kDistinctFrames; ++f) {
+      cv::Mat frame(480, 640, CV_8UC3);
+      for (int y = 0; y < frame.rows; ++y) frame.row(y).setTo(cv::Scalar(150 + y / 12, 160 + y / 16, 170 + y / 10));
+      for (int s = 0; s < 24; ++s) {
+        const cv::Point c(rng.uniform(0, 640), rng.uniform(0, 480));
+        const cv::Scalar colour = paint[rng.uniform(0, 7)] * rng.uniform(0.6, 1.1);
+        if (s % 2 == 0) cv::circle(frame, c, rng.uniform(6, 50), colour, cv::FILLED);
+        else cv::rectangle(frame, cv::Rect(c.x, c.y, rng.uniform(6, 90), rng.uniform(6, 70)), colour, cv::FILLED);
+      }
+      cv::Mat noisy, noise(frame.size(), CV_16SC3);
+      rng.fill(noise, cv::RNG::NORMAL, 0, 8);
+      frame.convertTo(noisy, CV_16SC3);
+      noisy += noise;
+      noisy.convertTo(frame, CV_8UC3);
+      out.push_back(frame);
+    }
+    return out;
+  }();
+  return all;
+}
+
+std::vector<ops::ColorTest> tests() {
+  ColorTable table;
+  if (!load_color_table(kTable, table).empty()) throw std::runtime_error("cannot load " + kTable);
+  Diagnostics errors;
+  std::vector<ops::ColorTest> out;
+  for (const auto& r : select_colors(table, kColors, "colors", errors)) out.push_back(ops::compile_color(r));
+  return out;
+}
+
+constexpr int64_t kFrameBytes = 640 * 480 * 3;
+
+void BM_Copy(benchmark::State& state) {
+  cv::Mat dst(480, 640, CV_8UC3);
+  int64_t k = 0;
+  for (auto _ : state) {
+    frames()[static_cast<size_t>(k++ % kDistinctFrames)].copyTo(dst);
+    benchmark::DoNotOptimize(dst.data);
+    benchmark::ClobberMemory();
+  }
+  state.SetBytesProcessed(state.iterations() * kFrameBytes);
+}
+
+void BM_Memcpy(benchmark::State& state) {
+  std::vector<uint8_t> dst(kFrameBytes);
+  int64_t k = 0;
+  for (auto _ : state) {
+    std::memcpy(dst.data(), frames()[static_cast<size_t>(k++ % kDistinctFrames)].data, kFrameBytes);
+    benchmark::DoNotOptimize(dst.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetBytesProcessed(state.iterations() * kFrameBytes);
+}
+
+// Arg: 1 vector path, 0 scalar reference.
+void BM_Threshold(benchmark::State& state) {
+  const auto t = tests();
+  std::vector<cv::Mat> masks;
+  int64_t k = 0;
+  for (auto _ : state) {
+    ops::threshold_colors(frames()[static_cast<size_t>(k++ % kDistinctFrames)], t, masks, state.range(0) != 0);
+    benchmark::DoNotOptimize(masks[0].data);
+    benchmark::ClobberMemory();
+  }
+  state.SetBytesProcessed(state.iterations() * kFrameBytes);
+}
+
+void BM_InRange(benchmark::State& state) {
+  const cv::Scalar lo[] = {{0, 0, 120}, {0, 100, 0}, {120, 0, 0}, {0, 140, 140}};
+  const cv::Scalar hi[] = {{90, 90, 255}, {120, 255, 110}, {255, 140, 100}, {110, 255, 255}};
+  std::vector<cv::Mat> masks(4);
+  int64_t k = 0;
+  for (auto _ : state) {
+    const cv::Mat& f = frames()[static_cast<size_t>(k++ % kDistinctFrames)];
+    for (int c = 0; c < 4; ++c) cv::inRange(f, lo[c], hi[c], masks[static_cast<size_t>(c)]);
+    benchmark::DoNotOptimize(masks[0].data);
+    benchmark::ClobberMemory();
+  }
+  state.SetBytesProcessed(state.iterations() * kFrameBytes);
+}
+
+// ---- segmentation: graph beside a hand-written loop ----
+
+std::atomic<int64_t> g_blobs{0}, g_pixels{0};
+
+class FrameSource final : public Node {
+ public:
+  static constexpr Out<cv::Mat> kImage{0};
+  static NodeSpec spec() {
+    return SpecBuilder("bench.frames", "Cycles over synthetic 640×480 BGR frames held in memory.")
+        .source(SourceKind::file)
+        .output(kImage, "image", "BGR8 frame");
+  }
+  void process(Context& ctx) override { ctx.out(kImage, frames()[static_cast<size_t>(ctx.wave().seq % kDistinctFrames)]); }
+};
+
+class CountBlobs final : public Node {
+ public:
+  static constexpr In<Blobs> kIn{0};
+  static NodeSpec spec() {
+    return SpecBuilder("bench.count_blobs", "Counts blobs and adds up their sizes.")
+        .input(kIn, "blobs", InputMode::trigger, "blobs");
+  }
+  void process(Context& ctx) override {
+    const Blobs& b = *ctx.in(kIn);
+    g_blobs.fetch_add(static_cast<int64_t>(b.size()), std::memory_order_relaxed);
+    int64_t px = 0;
+    for (const auto& x : b) px += static_cast<int64_t>(x.size);
+    g_pixels.fetch_add(px, std::memory_order_relaxed);
+  }
+};
+
+const Registry& bench_registry() {
+  static const Registry registry = [] {
+    Registry r;
+    register_builtin_operators(r);
+    r.add<FrameSource>();
+    r.add<CountBlobs>();
+    return r;
+  }();
+  return registry;
+}
+
+GraphSpec segment_graph() {
+  GraphSpec g;
+  g.name = "segment";
+  add_node(g, "frames", "bench.frames");
+  add_node(g, "seg", "color.threshold", {{"colors", kColors}, {"table", kTable}});
+  add_node(g, "blobs", "blob.extract", {{"min_size", kMinSize}, {"max_blobs", kMaxBlobs}});
+  add_node(g, "count", "bench.count_blobs");
+  add_edge(g, "frames.image", "seg.image");
+  add_edge(g, "seg.masks", "blobs.masks");
+  add_edge(g, "blobs.blobs", "count.blobs");
+  validate_or_throw(g, bench_registry());
+  return g;
+}
+
+struct LoopBlob {
+  double size, cx, cy, mu20, mu11, mu02;
+  cv::Rect box;
+};
+
+// The hand-written loop: the same threshold code, then OpenCV's labelling and moments.
+struct SegmentLoop {
+  std::vector<ops::ColorTest> t = tests();
+  std::vector<cv::Mat> masks;
+  cv::Mat labels, stats, centroids;
+  std::vector<LoopBlob> blobs;
+  void frame(const cv::Mat& bgr, int64_t& count, int64_t& pixels) {
+    ops::threshold_colors(bgr, t, masks);
+    blobs.clear();
+    for (const auto& m : masks) {
+      const int n = cv::connectedComponentsWithStats(m, labels, stats, centroids, 8, CV_32S);
+      for (int l = 1; l < n; ++l) {
+        const int area = stats.at<int>(l, cv::CC_STAT_AREA);
+        if (area < kMinSize) continue;
+        const cv::Rect box(stats.at<int>(l, cv::CC_STAT_LEFT), stats.at<int>(l, cv::CC_STAT_TOP),
+                           stats.at<int>(l, cv::CC_STAT_WIDTH), stats.at<int>(l, cv::CC_STAT_HEIGHT));
+        const cv::Moments mo = cv::moments(labels(box) == l, true);
+        blobs.push_back({mo.m00, mo.m10 / mo.m00 + box.x, mo.m01 / mo.m00 + box.y, mo.mu20 / mo.m00,
+                         mo.mu11 / mo.m00, mo.mu02 / mo.m00, box});
+      }
+    }
+    const size_t keep = std::min<size_t>(blobs.size(), kMaxBlobs);
+    std::partial_sort(blobs.begin(), blobs.begin() + static_cast<long>(keep), blobs.end(),
+                      [](const LoopBlob& a, const LoopBlob& b) { return a.size > b.size; });
+    count += static_cast<int64_t>(keep);
+    for (size_t i = 0; i < keep; ++i) pixels += static_cast<int64_t>(blobs[i].size);
+  }
+};
+
+void expected(int64_t& count, int64_t& pixels) {
+  SegmentLoop loop;
+  count = pixels = 0;
+  for (int64_t k = 0; k < kFrames; ++k) loop.frame(frames()[static_cast<size_t>(k % kDistinctFrames)], count, pixels);
+}
+
+void finish(benchmark::State& state, int64_t count, int64_t pixels) {
+  int64_t c = 0, p = 0;
+  expected(c, p);
+  const auto runs = static_cast<int64_t>(state.iterations());
+  if (count != c * runs || pixels != p * runs) {
+    state.SkipWithError(("counted " + std::to_string(count) + " blobs / " + std::to_string(pixels) + " pixels in " +
+                         std::to_string(runs) + " runs of " + std::to_string(c) + " / " + std::to_string(p))
+                            .c_str());
+    return;
+  }
+  state.counters["ms_per_frame"] = per_unit(static_cast<double>(kFrames));
+  state.counters["blobs_per_frame"] = static_cast<double>(c) / kFrames;
+}
+
+void BM_SegmentGraph(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const GraphSpec graph = segment_graph();
+  RunOptions options;
+  options.threads = 1;
+  options.max_frames = kFrames;
+  g_blobs = g_pixels = 0;
+  if (run_graph_iterations(state, bench_registry(), graph, options)) finish(state, g_blobs, g_pixels);
+}
+
+void BM_SegmentLoop(benchmark::State& state) {
+  cv::setNumThreads(1);
+  SegmentLoop loop;
+  int64_t count = 0, pixels = 0;
+  for (auto _ : state) {
+    for (int64_t k = 0; k < kFrames; ++k) loop.frame(frames()[static_cast<size_t>(k % kDistinctFrames)], count, pixels);
+    benchmark::DoNotOptimize(count);
+  }
+  finish(state, count, pixels);
+}
+
+void BM_SegmentDirect(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const auto t = tests();
+  ops::BlobLimits limits;
+  limits.min_size = kMinSize, limits.max_blobs = kMaxBlobs;
+  std::vector<cv::Mat> masks;
+  int64_t count = 0, pixels = 0;
+  for (auto _ : state) {
+    for (int64_t k = 0; k < kFrames; ++k) {
+      ops::threshold_colors(frames()[static_cast<size_t>(k % kDistinctFrames)], t, masks);
+      Masks named;
+      for (size_t c = 0; c < masks.size(); ++c) named.push_back({kColors[c], masks[c]});
+      const Blobs b = ops::extract_blobs(named, limits);
+      count += static_cast<int64_t>(b.size());
+      for (const auto& x : b) pixels += static_cast<int64_t>(x.size);
+    }
+    benchmark::DoNotOptimize(count);
+  }
+  finish(state, count, pixels);
+}
+
+BENCHMARK(BM_Copy);
+BENCHMARK(BM_Memcpy);
+BENCHMARK(BM_Threshold)->ArgName("vector")->Arg(1)->Arg(0);
+BENCHMARK(BM_InRange);
+BENCHMARK(BM_SegmentGraph)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SegmentDirect)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SegmentLoop)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace fovea::bench
+
+int main(int argc, char** argv) { return fovea::bench::bench_main(argc, argv); }
