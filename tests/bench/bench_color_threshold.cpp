@@ -283,11 +283,29 @@ void BM_SegmentDirect(benchmark::State& state) {
   finish(state, count, pixels);
 }
 
+// Where the time goes: threshold_colors plus connectedComponentsWithStats of each mask, no moments.
+void BM_SegmentLabelsOnly(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const auto t = tests();
+  std::vector<cv::Mat> masks;
+  cv::Mat labels, stats, centroids;
+  int64_t n = 0;
+  for (auto _ : state) {
+    for (int64_t k = 0; k < kFrames; ++k) {
+      ops::threshold_colors(frames()[static_cast<size_t>(k % kDistinctFrames)], t, masks);
+      for (const auto& m : masks) n += cv::connectedComponentsWithStats(m, labels, stats, centroids, 8, CV_32S);
+    }
+    benchmark::DoNotOptimize(n);
+  }
+  state.counters["ms_per_frame"] = per_unit(static_cast<double>(kFrames));
+}
+
 BENCHMARK(BM_Copy);
 BENCHMARK(BM_Memcpy);
 BENCHMARK(BM_Threshold)->ArgName("vector")->Arg(1)->Arg(0);
 BENCHMARK(BM_InRange);
 BENCHMARK(BM_SegmentGraph)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SegmentLabelsOnly)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SegmentDirect)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SegmentLoop)->UseRealTime()->Unit(benchmark::kMillisecond);
 

@@ -26,7 +26,7 @@ struct Swatch {
 // Representative pixels: the simulator's named colours where it has them (hw/sim/scenario.cpp).
 const Swatch kSwatches[] = {
     {"red", 210, 30, 30},        {"green", 40, 170, 60},      {"blue", 35, 70, 200},
-    {"yellow", 235, 210, 40},    {"brown", 120, 80, 45},      {"orange", 240, 130, 30},
+    {"yellow", 235, 210, 40},    {"brown", 90, 60, 35},      {"orange", 240, 130, 30},
     {"pink", 240, 150, 170},     {"lightgreen", 150, 230, 140}, {"white", 235, 235, 235},
     {"black", 25, 25, 25},       {"lightorange", 250, 190, 120}, {"turquoise", 40, 190, 200},
     {"lightblue", 110, 150, 220},
