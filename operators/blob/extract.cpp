@@ -59,18 +59,19 @@ void mask_blobs(const NamedMask& m, const BlobLimits& limits, Blobs& out) {
     kept.resize(end);
   }
   if (kept.empty()) return;
-  // One pass over the rows the kept blobs span, moments per kept label.
+  // One pass over the box the kept blobs span, moments per kept label.
   std::vector<int> slot(static_cast<size_t>(n), -1);
-  int y0 = labels.rows, y1 = 0;
+  int x0 = labels.cols, x1 = 0, y0 = labels.rows, y1 = 0;
   for (size_t i = 0; i < kept.size(); ++i) {
+    const auto& box = kept[i].first.bbox;
     slot[static_cast<size_t>(kept[i].second)] = static_cast<int>(i);
-    y0 = std::min(y0, kept[i].first.bbox[1]);
-    y1 = std::max(y1, kept[i].first.bbox[1] + kept[i].first.bbox[3]);
+    x0 = std::min(x0, box[0]), x1 = std::max(x1, box[0] + box[2]);
+    y0 = std::min(y0, box[1]), y1 = std::max(y1, box[1] + box[3]);
   }
   std::vector<Moments> acc(kept.size());
   for (int y = y0; y < y1; ++y) {
     const int* row = labels.ptr<int>(y);
-    for (int x = 0; x < labels.cols; ++x) {
+    for (int x = x0; x < x1; ++x) {
       if (row[x] == 0) continue;
       const int s = slot[static_cast<size_t>(row[x])];
       if (s < 0) continue;
