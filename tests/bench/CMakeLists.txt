@@ -29,3 +29,7 @@ target_compile_definitions(bench_render PRIVATE FOVEA_SOURCE_DIR="${PROJECT_SOUR
 fovea_benchmark(bench_hausdorff)
 target_link_libraries(bench_hausdorff PRIVATE opencv_videoio)
 target_compile_definitions(bench_hausdorff PRIVATE FOVEA_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+
+# Colour threshold and blob extraction (issue 6); the colour table comes from graphs/models/.
+fovea_benchmark(bench_color_threshold)
+target_compile_definitions(bench_color_threshold PRIVATE FOVEA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
