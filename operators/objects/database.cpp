@@ -27,7 +27,8 @@ NodeSpec ObjectsDatabase::spec() {
       .event("kb.assert", {"id", "type", "color", "pos3d", "pos2d", "distance", "refpoint", "features", "reason"},
              "a new entry (a new object, or one that replaced an incompatible entry)")
       .event("kb.retract", {"id", "type", "color", "pos3d", "pos2d", "distance", "refpoint", "features", "reason"},
-             "an entry was deleted: replaced, missed (miss_frames in view) or reset");
+             "an entry was deleted: replaced, missed (miss_frames in view) or reset")
+      .event("kb.reset", {"retracted"}, "after a reset's retractions: the database is empty (the reset skill ends on it)");
 }
 
 void ObjectsDatabase::configure(const Params& p) {
@@ -58,7 +59,7 @@ bool ObjectsDatabase::in_view(const Eigen::Vector3d& point, const Pose& pose) co
 
 void ObjectsDatabase::process(Context& ctx) {
   std::vector<DatabaseChange> changes;
-  const bool reset = ctx.in(kReset) != nullptr;
+  const bool reset = static_cast<bool>(ctx.packet(kReset));
   if (reset) changes = db_->reset();
   const Objects* objects = ctx.in(kObjectsIn);
   if (objects) {
@@ -68,7 +69,9 @@ void ObjectsDatabase::process(Context& ctx) {
     changes.insert(changes.end(), std::make_move_iterator(seen.begin()), std::make_move_iterator(seen.end()));
     ctx.out(kObjects, std::move(out));
   }
+  const size_t retracted = reset ? changes.size() : 0;
   for (const auto& c : changes) ctx.emit(c.event_name(), c.payload());
+  if (reset) ctx.emit("kb.reset", {{"retracted", retracted}});
   if (objects || reset) ctx.out(kEntries, JsonValue{db_->to_json()});
   if (const JsonValue* request = ctx.in(kRequest)) ctx.out(kReply, JsonValue{db_->reply(request->value)});
 }

@@ -6,7 +6,7 @@
 // Inputs:   objects (objects, trigger, optional)  classified objects of one frame with pos3d; the
 //                                                 frame's pose gives the field of view
 //           request (json, trigger, optional)     {"id": "obj-7"}: answered on `reply`
-//           reset   (json, trigger, optional)     any packet empties the database
+//           reset   (any, trigger, optional)      any packet empties the database
 // Outputs:  objects (objects)  the input objects with `id` filled in (those with a pos3d)
 //           entries (json)     the whole database (array of entries) after each objects/reset wave
 //           reply   (json)     the entry asked for: id, type, color, pos3d, pos2d, distance,
@@ -22,6 +22,7 @@
 //           fov_range   (number m, default 6, dynamic)
 // Events:   kb.assert  {id, type, color, pos3d, pos2d, distance, refpoint, features, reason}
 //           kb.retract {id, type, color, pos3d, ..., reason: replaced | missed | reset}
+//           kb.reset   {retracted} after a reset (the reset skill ends on it)
 //
 // Within a wave: reset first, then the objects, then the request (the reply sees this frame).
 
@@ -38,7 +39,7 @@ class ObjectsDatabase final : public Node {
  public:
   static constexpr In<Objects> kObjectsIn{0};
   static constexpr In<JsonValue> kRequest{1};
-  static constexpr In<JsonValue> kReset{2};
+  static constexpr In<AnyPacket> kReset{2};
   static constexpr Out<Objects> kObjects{0};
   static constexpr Out<JsonValue> kEntries{1};
   static constexpr Out<JsonValue> kReply{2};

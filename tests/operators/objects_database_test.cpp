@@ -26,9 +26,11 @@ std::vector<std::string> observe(NodeHarness& h, Objects objects, const Pose& po
 // The events of the last step as "name id type/color[ reason]".
 std::vector<std::string> changes(const NodeHarness& h) {
   std::vector<std::string> out;
-  for (const auto& e : h.events())
+  for (const auto& e : h.events()) {
+    if (e.name != "kb.assert" && e.name != "kb.retract") continue;
     out.push_back(e.name + " " + e.payload["id"].get<std::string>() + " " + e.payload["type"].get<std::string>() +
                   "/" + e.payload["color"].get<std::string>() + " " + e.payload["reason"].get<std::string>());
+  }
   return out;
 }
 
@@ -152,6 +154,7 @@ TEST(ObjectsDatabase, ResetRetractsEverythingAndIdentifiersAreNeverReused) {
   h.push("reset", JsonValue{json::object()});
   ASSERT_TRUE(h.step());
   EXPECT_EQ(changes(h), (Lines{"kb.retract obj-1 ball/red reset", "kb.retract obj-2 block/green reset"}));
+  EXPECT_EQ(count_events(h.events(), "kb.reset"), 1);
   EXPECT_TRUE(h.out<JsonValue>("entries")->value.empty());
   EXPECT_EQ(observe(h, {placed("ball", "red", 1, 0)}, base_pose(0, 0, 0)), Lines{"obj-3"});
 }
