@@ -61,5 +61,6 @@ void add_test(CLI::App& app, GlobalOptions& g);
 void add_serve(CLI::App& app, GlobalOptions& g);
 void add_ctl(CLI::App& app, GlobalOptions& g);
 void add_sim(CLI::App& app, GlobalOptions& g);
+void add_plan(CLI::App& app, GlobalOptions& g);
 
 }  // namespace fovea::cli

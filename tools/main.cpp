@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   add_serve(app, g);
   add_ctl(app, g);
   add_sim(app, g);
+  add_plan(app, g);
   app.parse_complete_callback([&] { spdlog::set_level(spdlog::level::from_str(g.log_level)); });
   try {
     app.parse(argc, argv);

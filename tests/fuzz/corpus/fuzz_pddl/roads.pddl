@@ -1,0 +1,13 @@
+(define (domain roads)
+  (:requirements :strips :typing :equality :negative-preconditions)
+  (:types place robot)
+  (:constants depot - place)
+  (:predicates (road ?a ?b - place) (at ?r - robot ?p - place) (broken ?r - robot))
+  (:action drive
+    :parameters (?r - robot ?from ?to - place)
+    :precondition (and (at ?r ?from) (road ?from ?to) (not (= ?from ?to)) (not (broken ?r)))
+    :effect (and (at ?r ?to) (not (at ?r ?from)))))
+(define (problem trip) (:domain roads)
+  (:objects p1 p2 p3 - place r1 - robot)
+  (:init (at r1 p1) (road p1 p2) (road p2 p3) (road p3 depot))
+  (:goal (and (at r1 depot) (not (broken r1)))))
