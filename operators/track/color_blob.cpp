@@ -1,0 +1,171 @@
+#include "operators/track/color_blob.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <tuple>
+
+#include <opencv2/imgproc.hpp>
+
+namespace fovea::ops {
+
+namespace {
+
+// Blob features from the moments of a region whose bounding box is `box` (image coordinates).
+Blob blob_from(const cv::Moments& m, const cv::Rect& box, double size) {
+  Blob b;
+  b.bbox = {box.x, box.y, box.width, box.height};
+  b.centroid = {box.x + m.m10 / m.m00, box.y + m.m01 / m.m00};
+  b.size = size;
+  // Second moments: axes from the eigenvalues of the covariance (DESIGN §13: major/minor ratio).
+  const double a = m.mu20 / m.m00, c = m.mu02 / m.m00, bb = m.mu11 / m.m00;
+  const double root = std::sqrt(4 * bb * bb + (a - c) * (a - c));
+  const double major = (a + c + root) / 2, minor = (a + c - root) / 2;
+  b.eccentricity = minor > 1e-12 ? std::sqrt(major / minor) : std::numeric_limits<double>::infinity();
+  b.theta = 0.5 * std::atan2(2 * bb, a - c);
+  b.fill = static_cast<double>(box.area()) / std::max(size, 1.0);
+  return b;
+}
+
+}  // namespace
+
+NodeSpec ColorBlobTracker::spec() {
+  return SpecBuilder("track.color_blob", "Tracks the person in a colour mask or probability image; lost/found events.")
+      .input(kMasks, "masks", InputMode::trigger, "binary image (color.ncc_model): largest blob", true)
+      .input(kImage, "image", InputMode::trigger, "mono8 probability image (color.backproject): mean-shift", true)
+      .output(kBlobs, "blobs", "the person as one blob, or an empty list when not found")
+      .text("mask", "", "named mask to use; \"\" = the first")
+      .integer("min_pixels", 50, 1, 1e8, "smaller detections count as a miss")
+      .integer("lost_frames", 5, 0, 1000, "person.lost after more than this many misses in a row")
+      .number("window", 1.5, 1, 10, "probability image: search window = last box scaled by this")
+      .integer("iterations", 10, 1, 100, "probability image: mean-shift steps per frame")
+      .choice("motion", "none", {"none", "constant_velocity"}, "predict the search window from the last two positions")
+      .text("color", "person", "the output blob's color field")
+      .event("person.lost", {"missed", "x", "y"}, "missed more than lost_frames frames in a row (x, y: last seen)")
+      .event("person.found", {"x", "y", "missed"}, "detected again after person.lost");
+}
+
+void ColorBlobTracker::configure(const Params& p) {
+  mask_name_ = p.get<std::string>("mask");
+  color_ = p.get<std::string>("color");
+  min_pixels_ = p.get<int>("min_pixels");
+  lost_frames_ = p.get<int>("lost_frames");
+  window_ = p.get<double>("window");
+  iterations_ = p.get<int>("iterations");
+  motion_ = p.get<std::string>("motion") == "constant_velocity";
+  last_.reset();
+  velocity_ = {0, 0};
+  missed_ = 0;
+  lost_ = false;
+}
+
+std::optional<Blob> ColorBlobTracker::largest_blob(const cv::Mat& mask) const {
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+  // Label numbers depend on OpenCV's algorithm (DESIGN §14): break ties by position, not label.
+  int best = 0;
+  auto key = [&](int i) {
+    return std::make_tuple(stats.at<int>(i, cv::CC_STAT_AREA), -stats.at<int>(i, cv::CC_STAT_TOP),
+                           -stats.at<int>(i, cv::CC_STAT_LEFT));
+  };
+  for (int i = 1; i < n; ++i)
+    if (best == 0 || key(i) > key(best)) best = i;
+  if (best == 0 || stats.at<int>(best, cv::CC_STAT_AREA) < min_pixels_) return std::nullopt;
+  const cv::Rect box(stats.at<int>(best, cv::CC_STAT_LEFT), stats.at<int>(best, cv::CC_STAT_TOP),
+                     stats.at<int>(best, cv::CC_STAT_WIDTH), stats.at<int>(best, cv::CC_STAT_HEIGHT));
+  const cv::Mat region = labels(box) == best;
+  return blob_from(cv::moments(region, true), box, stats.at<int>(best, cv::CC_STAT_AREA));
+}
+
+cv::Point2d ColorBlobTracker::predicted() const {
+  const cv::Point2d at(last_->centroid[0], last_->centroid[1]);
+  return motion_ ? at + velocity_ * (missed_ + 1) : at;
+}
+
+std::optional<Blob> ColorBlobTracker::mean_shift(const cv::Mat& prob) const {
+  const cv::Rect frame(0, 0, prob.cols, prob.rows);
+  cv::Rect window;
+  if (last_ && !lost_) {
+    const cv::Point2d c = predicted();
+    const double w = std::max(8.0, last_->bbox[2] * window_), h = std::max(8.0, last_->bbox[3] * window_);
+    window = cv::Rect(cvRound(c.x - w / 2), cvRound(c.y - h / 2), cvRound(w), cvRound(h)) & frame;
+  } else {
+    // No track: the largest region of non-zero probability seeds the window.
+    auto seed = largest_blob(prob > 0);
+    if (!seed) return std::nullopt;
+    window = cv::Rect(seed->bbox[0], seed->bbox[1], seed->bbox[2], seed->bbox[3]);
+  }
+  // Mean-shift (cv::meanShift lives in opencv_video, which this library does not link): move the
+  // window to the weighted centre of gravity of what it covers until it moves less than a pixel.
+  for (int i = 0; i < iterations_ && !window.empty(); ++i) {
+    const cv::Moments m = cv::moments(prob(window), false);
+    if (m.m00 <= 0) return std::nullopt;
+    const int dx = cvRound(m.m10 / m.m00 - (window.width - 1) / 2.0);
+    const int dy = cvRound(m.m01 / m.m00 - (window.height - 1) / 2.0);
+    const cv::Rect moved = cv::Rect(window.x + dx, window.y + dy, window.width, window.height) & frame;
+    if (moved == window) break;
+    window = moved;
+  }
+  if (window.empty()) return std::nullopt;
+  const cv::Mat in_window = prob(window);
+  const int support = cv::countNonZero(in_window);
+  if (support < min_pixels_) return std::nullopt;
+  const cv::Rect box = cv::boundingRect(in_window) + window.tl();
+  Blob b = blob_from(cv::moments(prob(box), false), box, support);
+  return b;
+}
+
+void ColorBlobTracker::detected(Context& ctx, const Blob& b) {
+  if (lost_)
+    ctx.emit("person.found", {{"x", b.centroid[0]}, {"y", b.centroid[1]}, {"missed", missed_}});
+  if (last_ && !lost_) {
+    const double frames = missed_ + 1;
+    velocity_ = {(b.centroid[0] - last_->centroid[0]) / frames, (b.centroid[1] - last_->centroid[1]) / frames};
+  } else {
+    velocity_ = {0, 0};
+  }
+  last_ = b;
+  missed_ = 0;
+  lost_ = false;
+  ctx.out(kBlobs, Blobs{b});
+}
+
+void ColorBlobTracker::missed(Context& ctx) {
+  ++missed_;
+  if (!lost_ && last_ && missed_ > lost_frames_) {
+    lost_ = true;
+    ctx.emit("person.lost", {{"missed", missed_}, {"x", last_->centroid[0]}, {"y", last_->centroid[1]}});
+  }
+  ctx.out(kBlobs, Blobs{});
+}
+
+void ColorBlobTracker::process(Context& ctx) {
+  std::optional<Blob> found;
+  if (const Masks* masks = ctx.in(kMasks)) {
+    const NamedMask* m = nullptr;
+    for (const auto& nm : *masks)
+      if (mask_name_.empty() || nm.name == mask_name_) {
+        m = &nm;
+        break;
+      }
+    if (!m) throw std::runtime_error("track.color_blob: no mask named \"" + mask_name_ + "\" in the input");
+    if (!m->mask.empty() && m->mask.type() != CV_8UC1)
+      throw std::runtime_error("track.color_blob expects 8-bit masks, got type " + std::to_string(m->mask.type()));
+    if (!m->mask.empty()) found = largest_blob(m->mask);
+  } else if (const cv::Mat* prob = ctx.in(kImage)) {
+    if (prob->type() != CV_8UC1)
+      throw std::runtime_error("track.color_blob expects a mono8 probability image, got type " +
+                               std::to_string(prob->type()));
+    found = mean_shift(*prob);
+  } else {
+    return;
+  }
+  if (found) {
+    found->color = color_;
+    detected(ctx, *found);
+  } else {
+    missed(ctx);
+  }
+}
+
+}  // namespace fovea::ops

@@ -1,0 +1,144 @@
+// track.color_blob: the largest blob's centre of gravity, person.lost after exactly six missed
+// frames (more than lost_frames = 5) and person.found on re-detection, mean-shift on a probability
+// image that keeps its target beside a larger distractor, and the constant-velocity prediction.
+
+#include <cmath>
+
+#include "person_test_support.hpp"
+
+namespace fovea::testing {
+namespace {
+
+cv::Mat mask_with(std::initializer_list<cv::Rect> rects, cv::Size size = {160, 120}) {
+  cv::Mat m(size, CV_8UC1, cv::Scalar(0));
+  for (const auto& r : rects) m(r) = 255;
+  return m;
+}
+
+NodeHarness tracker(json params = json::object()) {
+  return NodeHarness(builtin_registry(), "track.color_blob", std::move(params));
+}
+
+const Blobs& blobs_of(NodeHarness& h) {
+  static const Blobs none;
+  const Blobs* b = h.out<Blobs>("blobs");
+  EXPECT_NE(b, nullptr);
+  return b ? *b : none;
+}
+
+// Steps once with a mask; returns the person's centroid x (or -1 without one).
+double step_mask(NodeHarness& h, const cv::Mat& mask) {
+  h.push("masks", Masks{{"person", mask}});
+  EXPECT_TRUE(h.step()) << h.error();
+  const Blobs& b = blobs_of(h);
+  return b.empty() ? -1 : b[0].centroid[0];
+}
+
+TEST(ColorBlobTracker, LargestBlobsCentreOfGravity) {
+  NodeHarness h = tracker();
+  h.push("masks", Masks{{"person", mask_with({{10, 10, 20, 20}, {50, 40, 30, 40}})}});
+  ASSERT_TRUE(h.step()) << h.error();
+  const Blobs& b = blobs_of(h);
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_DOUBLE_EQ(b[0].centroid[0], 64.5);
+  EXPECT_DOUBLE_EQ(b[0].centroid[1], 59.5);
+  EXPECT_EQ(b[0].bbox, (std::array<int, 4>{50, 40, 30, 40}));
+  EXPECT_DOUBLE_EQ(b[0].size, 1200);
+  EXPECT_NEAR(b[0].eccentricity, std::sqrt((40.0 * 40 - 1) / (30.0 * 30 - 1)), 1e-9);  // discrete second moments
+  EXPECT_DOUBLE_EQ(b[0].fill, 1.0);
+  EXPECT_EQ(b[0].color, "person");
+  EXPECT_TRUE(h.events().empty());  // the first detection is no re-detection
+}
+
+TEST(ColorBlobTracker, LostAfterSixMissedFramesAndFoundAgain) {
+  NodeHarness h = tracker({{"min_pixels", 50}});
+  EXPECT_GT(step_mask(h, mask_with({{40, 40, 20, 20}})), 0);
+  const cv::Mat specks = mask_with({{5, 5, 5, 5}});  // 25 pixels: below min_pixels, a miss
+  for (int miss = 1; miss <= 5; ++miss) {
+    EXPECT_EQ(step_mask(h, specks), -1);
+    EXPECT_TRUE(h.events().empty()) << "miss " << miss;
+  }
+  EXPECT_EQ(step_mask(h, specks), -1);  // the sixth miss in a row: more than five
+  ASSERT_EQ(h.events().size(), 1u);
+  EXPECT_EQ(h.events()[0].name, "person.lost");
+  EXPECT_EQ(h.events()[0].payload["missed"], 6);
+  EXPECT_DOUBLE_EQ(h.events()[0].payload["x"].get<double>(), 49.5);
+  EXPECT_EQ(step_mask(h, specks), -1);
+  EXPECT_TRUE(h.events().empty());  // reported once
+  EXPECT_DOUBLE_EQ(step_mask(h, mask_with({{100, 60, 20, 20}})), 109.5);
+  ASSERT_EQ(h.events().size(), 1u);
+  EXPECT_EQ(h.events()[0].name, "person.found");
+  EXPECT_EQ(h.events()[0].payload["missed"], 7);
+  EXPECT_GT(step_mask(h, mask_with({{100, 60, 20, 20}})), 0);
+  EXPECT_TRUE(h.events().empty());
+}
+
+TEST(ColorBlobTracker, FiveMissesAreNotALoss) {
+  NodeHarness h = tracker();
+  step_mask(h, mask_with({{40, 40, 20, 20}}));
+  const cv::Mat empty = mask_with({});
+  for (int round = 0; round < 3; ++round) {
+    for (int miss = 0; miss < 5; ++miss) step_mask(h, empty);
+    EXPECT_GT(step_mask(h, mask_with({{40, 40, 20, 20}})), 0);
+  }
+  EXPECT_TRUE(h.all_events().empty());
+}
+
+TEST(ColorBlobTracker, PicksTheNamedMask) {
+  NodeHarness h = tracker({{"mask", "shirt"}});
+  h.push("masks", Masks{{"other", mask_with({{0, 0, 50, 50}})}, {"shirt", mask_with({{100, 50, 20, 20}})}});
+  ASSERT_TRUE(h.step()) << h.error();
+  EXPECT_DOUBLE_EQ(blobs_of(h).at(0).centroid[0], 109.5);
+  h.push("masks", Masks{{"other", mask_with({})}});
+  EXPECT_FALSE(h.step());
+  EXPECT_NE(h.error().find("no mask named \"shirt\""), std::string::npos) << h.error();
+}
+
+// A probability image: a soft square target (255 in the middle, 128 at its rim) and, optionally,
+// a larger uniform distractor.
+cv::Mat probability(cv::Point target, bool distractor) {
+  cv::Mat p(120, 200, CV_8UC1, cv::Scalar(0));
+  p(cv::Rect(target.x - 12, target.y - 12, 24, 24)) = 128;
+  p(cv::Rect(target.x - 8, target.y - 8, 16, 16)) = 255;
+  if (distractor) p(cv::Rect(150, 10, 45, 100)) = 200;
+  return p;
+}
+
+cv::Point2d step_prob(NodeHarness& h, const cv::Mat& p) {
+  h.push("image", p);
+  EXPECT_TRUE(h.step()) << h.error();
+  const Blobs& b = blobs_of(h);
+  return b.empty() ? cv::Point2d(-1, -1) : cv::Point2d(b[0].centroid[0], b[0].centroid[1]);
+}
+
+TEST(ColorBlobTracker, MeanShiftFollowsTheTargetBesideALargerDistractor) {
+  NodeHarness h = tracker();
+  cv::Point target(40, 60);
+  cv::Point2d at = step_prob(h, probability(target, false));  // startup: only the person
+  EXPECT_NEAR(at.x, 39.5, 0.01);  // centre of the even-sized squares
+  EXPECT_NEAR(at.y, 59.5, 0.01);
+  for (int i = 0; i < 8; ++i) {
+    target += cv::Point(8, 3);  // within the search window of the last position
+    at = step_prob(h, probability(target, true));
+    EXPECT_NEAR(at.x, target.x - 0.5, 0.01) << "frame " << i;
+    EXPECT_NEAR(at.y, target.y - 0.5, 0.01) << "frame " << i;
+  }
+  const Blobs& b = blobs_of(h);
+  EXPECT_EQ(b.at(0).bbox, (std::array<int, 4>{target.x - 12, target.y - 12, 24, 24}));
+  EXPECT_DOUBLE_EQ(b.at(0).size, 24 * 24);
+}
+
+TEST(ColorBlobTracker, ConstantVelocityKeepsAFastPerson) {
+  // 12 px, then 26 px per frame with a window of 1.1 × 24 px: the window at the last position
+  // misses the person; predicted from the last two positions it does not.
+  for (const char* motion : {"none", "constant_velocity"}) {
+    NodeHarness h = tracker({{"window", 1.1}, {"motion", motion}});
+    int found = 0;
+    for (int x : {20, 32, 58, 84, 110, 136}) found += step_prob(h, probability({x, 60}, false)).x > 0;
+    if (std::string(motion) == "none") EXPECT_LT(found, 6) << motion;
+    else EXPECT_EQ(found, 6) << motion;
+  }
+}
+
+}  // namespace
+}  // namespace fovea::testing
