@@ -23,7 +23,8 @@
 // The model is the rectangle r_l..r_h × g_l..g_h in NCC space, r = R/(R+G+B), g = G/(R+G+B),
 // r_l/h = μ_r ∓ k·σ_r, g_l/h = μ_g ∓ k·σ_g over the startup region. Per frame no pixel is
 // divided: r_l ≤ R/S ⇔ r_l·S ≤ R with S = R+G+B, so each bound becomes an integer comparison
-// (bounds in 1/4096, rounded outwards), a branch-free loop the compiler vectorises. NCC throws
+// (bounds in 1/4096, rounded outwards), in a branch-free loop left to the compiler's vectoriser (its
+// speed is not measured yet). NCC throws
 // intensity away, so black, grey and white clothes all look alike (their chromaticity is near
 // (1/3, 1/3)); `intensity: model` adds an intensity band that tells dark clothes from white walls.
 
