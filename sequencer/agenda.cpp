@@ -55,23 +55,31 @@ std::vector<AgendaCommand> Agenda::step(double now, const std::vector<AgendaEven
   inputs_.push_back(std::move(pending_input_));
   pending_input_ = {};
   out_.clear();
+  started_this_step_ = 0;
   for (const AgendaEvent& e : events) {
     trace_.add({TraceEntry::Kind::event, now_, 0, 0, TaskState::pending, e.str(), ""});
     deliver(e);
+    run_ready();
   }
   // Snapshots of the ids: finishing one task may create others, which wait for the next step.
   std::vector<int> ids;
   for (const auto& [id, t] : tasks_)
     if (t.state == TaskState::running && t.node && t.node->kind == TaskNode::Kind::plan && t.children.empty()) ids.push_back(id);
   for (int id : ids) poll_planner(id);
+  run_ready();
   ids.clear();
   for (const auto& [id, t] : tasks_)
     if (t.state == TaskState::running && t.deadline && *t.deadline <= now_ && t.children.empty()) ids.push_back(id);
   for (int id : ids) expire(id);
+  run_ready();
   for (int id : std::exchange(to_cancel_, {}))
     if (tasks_.count(id)) halt(id);
+  run_ready();
   for (int id : std::exchange(to_start_, {}))
-    if (task(id).state == TaskState::pending) start(id);
+    if (task(id).state == TaskState::pending) {
+      start(id);
+      run_ready();
+    }
   return std::move(out_);
 }
 
@@ -91,6 +99,14 @@ const std::string& Agenda::reason(int id) const { return tasks_.at(id).reason; }
 
 bool Agenda::idle() const {
   return std::all_of(entries_.begin(), entries_.end(), [&](int id) { return ended(tasks_.at(id).state); });
+}
+
+void Agenda::run_ready() {
+  while (!ready_.empty()) {
+    const int id = ready_.front();
+    ready_.pop_front();
+    if (task(id).state == TaskState::pending) start(id);  // a halted parent halted it already
+  }
 }
 
 void Agenda::command(AgendaCommand c) {
@@ -124,6 +140,12 @@ void Agenda::start(int id) {
   Task& t = task(id);
   const TaskNode& n = *t.node;
   const auto k = n.kind;
+  if (t.depth > options_.max_depth || ++started_this_step_ > options_.max_starts_per_step) {
+    set_state(t, TaskState::running);
+    return finish(id, TaskState::failed,
+                  t.depth > options_.max_depth ? "task nets nested deeper than " + std::to_string(options_.max_depth) + " (a RAP calling itself?)"
+                                               : "more than " + std::to_string(options_.max_starts_per_step) + " tasks started in one step (a RAP calling itself?)");
+  }
   if (k == TaskNode::Kind::call) return start_call(id);
   if (k == TaskNode::Kind::wait_for || k == TaskNode::Kind::plan || k == TaskNode::Kind::tell || k == TaskNode::Kind::retract) {
     t.pattern = substitute(n.pattern, *t.env);
@@ -209,8 +231,8 @@ void Agenda::next_method(int id) {
     t.tried.push_back(m);
     t.method_env = std::make_shared<Bindings>(std::move(matches.front()));
     trace_.add({TraceEntry::Kind::method, now_, id, t.depth, TaskState::running, method.name, bindings_text(*t.method_env)});
-    const int c = create(id, &method.net, t.method_env);
-    return start(c);
+    ready_.push_back(create(id, &method.net, t.method_env));
+    return;
   }
   std::string why = t.tried.empty() ? "no method's context matches" : "no other method applies";
   for (const std::string& f : t.failures) why += "; " + f;
@@ -255,7 +277,8 @@ void Agenda::child_done(int parent, int child) {
       if (ok != sequence) return finish(parent, ok ? TaskState::succeeded : TaskState::failed, ok ? "" : why);
       if (++p.next == p.node->children.size())
         return finish(parent, ok ? TaskState::succeeded : TaskState::failed, ok ? "" : "every alternative failed; last: " + why);
-      return start(create(parent, &p.node->children[p.next], p.env));
+      ready_.push_back(create(parent, &p.node->children[p.next], p.env));
+      return;
     }
     case TaskNode::Kind::parallel:
     case TaskNode::Kind::parallel_or: {

@@ -14,6 +14,7 @@
 // runs the method's task net as its child and, if that fails, the next applicable method, before
 // the failure propagates.
 
+#include <deque>
 #include <map>
 #include <memory>
 #include <optional>
@@ -30,6 +31,10 @@ namespace fovea::seq {
 
 struct AgendaOptions {
   double plan_time_limit_s = 10;  // for (plan ...) without :time-limit
+  // Guards against a RAP that calls itself without waiting for anything: a task deeper than
+  // this, or started after this many others in the same step, fails instead of recursing.
+  int max_depth = 100;
+  int max_starts_per_step = 10000;
 };
 
 // What a step got from outside, for replay: entries added and cancelled before it, then events.
@@ -106,6 +111,9 @@ class Agenda {
   void splice_plan(int id, const PlanResult& r);
   void expire(int id);
   void command(AgendaCommand c);
+  // Starts what became ready: a sequence's next step, a RAP's next method. Queued rather than
+  // started from inside the finishing child, so the C++ stack stays as deep as the task tree.
+  void run_ready();
 
   const TaskNetLibrary& raps_;
   const SkillCatalog& skills_;
@@ -114,13 +122,14 @@ class Agenda {
   AgendaOptions options_;
   std::map<int, Task> tasks_;
   std::vector<int> entries_, to_start_, to_cancel_;
+  std::deque<int> ready_;
   std::vector<std::unique_ptr<TaskNode>> owned_nodes_;  // agenda entries and spliced plans
   std::vector<AgendaCommand> out_;
   std::vector<StepInput> inputs_;
   StepInput pending_input_;
   Trace trace_;
   double now_ = 0;
-  int next_id_ = 1, next_call_ = 1;
+  int next_id_ = 1, next_call_ = 1, started_this_step_ = 0;
 };
 
 }  // namespace fovea::seq
