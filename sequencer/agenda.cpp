@@ -131,6 +131,10 @@ int Agenda::create(int parent, const TaskNode* node, std::shared_ptr<Bindings> e
 }
 
 void Agenda::set_state(Task& t, TaskState s, std::string reason) {
+  // Reasons nest (a RAP's reason quotes each method's); a bound keeps deep failures readable
+  // and their cost linear.
+  constexpr size_t kMaxReason = 400;
+  if (reason.size() > kMaxReason) reason = reason.substr(0, kMaxReason) + "...";
   t.state = s;
   t.reason = std::move(reason);
   trace_.add({TraceEntry::Kind::state, now_, t.id, t.depth, s, t.what, t.reason});
