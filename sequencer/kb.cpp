@@ -179,6 +179,11 @@ std::vector<Bindings> KnowledgeBase::ask_all(const std::vector<SExpr>& patterns,
   for (const SExpr& p : patterns) {
     std::vector<Bindings> next;
     for (const Bindings& b : partial) {
+      if ((p.head() == "=" || p.head() == "!=") && p.size() == 3) {
+        // A test on bound values, not a query: (= ?color any) picks a method for "any colour".
+        if (same_term(substitute(p[1], b), substitute(p[2], b)) == (p.head() == "=")) next.push_back(b);
+        continue;
+      }
       if (p.head() == "not" && p.size() == 2) {
         if (ask(p[1], b).empty()) next.push_back(b);
         continue;

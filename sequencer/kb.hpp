@@ -69,7 +69,8 @@ class KnowledgeBase {
   size_t retract(const SExpr& pattern);
   // Every way `pattern` matches a fact or a frame fact, extending `given`.
   std::vector<Bindings> ask(const SExpr& pattern, const Bindings& given = {}) const;
-  // A conjunction; `(not P)` holds when P has no match under the bindings so far.
+  // A conjunction; `(not P)` holds when P has no match under the bindings so far; `(= A B)` and
+  // `(!= A B)` compare A and B after substituting the bindings so far.
   std::vector<Bindings> ask_all(const std::vector<SExpr>& patterns, const Bindings& given = {}) const;
   bool holds(const std::vector<SExpr>& patterns, const Bindings& given = {}) const {
     return !ask_all(patterns, given).empty();

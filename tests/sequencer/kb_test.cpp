@@ -70,6 +70,8 @@ TEST_F(Kb, AskBindsVariablesOverFactsAndFrames) {
   kb.tell(q("(same c d)"));
   EXPECT_EQ(kb.ask(q("(same ?v ?v)")).size(), 1u);
   EXPECT_THROW(kb.tell(q("(on ?x box-a)")), KbError);
+  EXPECT_EQ(values(kb.ask_all({q("(on ?x ?y)"), q("(= ?y box-c)")}), "?x"), std::vector<std::string>{"box-b"});
+  EXPECT_EQ(values(kb.ask_all({q("(on ?x ?y)"), q("(!= ?y box-c)")}), "?x"), std::vector<std::string>{"box-a"});
 }
 
 TEST_F(Kb, RetractRemovesEveryMatchAndOnlyThose) {

@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include "sequencer/agenda.hpp"
+#include "sequencer_test_support.hpp"
+
 namespace fovea::seq {
 namespace {
 
@@ -62,6 +65,29 @@ TEST(Orders, MalformedOrdersSayWhatWasExpected) {
       EXPECT_EQ(std::string(e.what()), c.message) << c.text;
     }
   }
+}
+
+}  // namespace
+}  // namespace fovea::seq
+
+namespace fovea::seq {
+namespace {
+
+// The entries of the four sentences are calls of the RAPs in graphs/tasknets/orders.rap.
+TEST(Orders, EntriesCallTheRapsOfTheOrdersFile) {
+  TaskNetLibrary lib;
+  lib.load_file(FOVEA_SOURCE_DIR "/graphs/tasknets/orders.rap", test::repository_skills());
+  KnowledgeBase kb;
+  Agenda agenda(lib, test::repository_skills(), kb);
+  for (const char* s : {"bring all blue cylinders from stock 1 to stock 2", "search red balls", "clean up", "follow me"})
+    EXPECT_NO_THROW(agenda.add(parse_order(s).entry)) << s;
+  EXPECT_EQ(test::commands_text(agenda.step(0)),
+            "activate call=1 (goto-place stock-1)\n"
+            "activate call=2 (fullsearch ((type ball) (color red)))\n"
+            "activate call=3 (say \"Cleaning up.\")\n"
+            "activate call=4 (fullsearch ((type any) (color any)))\n"
+            "activate call=5 (say \"Please stand in front of me.\")\n"
+            "activate call=6 (startup-person)\n");
 }
 
 }  // namespace
