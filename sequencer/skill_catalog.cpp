@@ -45,7 +45,7 @@ bool field_name(const std::string& s) { return std::regex_match(s, std::regex("[
 
 SkillEvent read_event(const JsonReader& r, const json& e, const std::string& ptr) {
   SkillEvent ev;
-  r.object(e, ptr, {"name", "payload", "ends", "doc"});
+  r.object(e, ptr, {"name", "from", "payload", "ends", "doc"});
   ev.name = r.string(e, ptr, "name", std::nullopt);
   if (!ev.name.empty() && !good_event(ev.name)) r.error(ptr + "/name", "\"" + ev.name + "\" is not an event name like object.reached");
   ev.payload = names(r, e, ptr, "payload", field_name, "a payload field name (lower case, digits, _)");
@@ -53,6 +53,9 @@ SkillEvent read_event(const JsonReader& r, const json& e, const std::string& ptr
   if (ends == "success") ev.ends = SkillEvent::Ends::success;
   else if (ends == "failure") ev.ends = SkillEvent::Ends::failure;
   else if (ends != "none") r.error(ptr + "/ends", "must be \"success\", \"failure\" or \"none\", not \"" + ends + "\"");
+  ev.from = r.string(e, ptr, "from", std::string());
+  if (!ev.from.empty() && !good_event(ev.from))
+    r.error(ptr + "/from", "\"" + ev.from + "\" is not a node event name like object.found");
   ev.doc = r.string(e, ptr, "doc", std::string());
   return ev;
 }
