@@ -18,12 +18,12 @@ namespace fovea::seq {
 struct SkillEvent {
   enum class Ends { none, success, failure };  // none: informational (wait-for can still wait for it)
   std::string name;                            // "object.reached"
-  // The node event of the behaviour that is this skill event (skills/skill_server.hpp rules),
-  // e.g. search.finished from flow.report's search.found; empty: the same name.
-  std::string from;
   std::vector<std::string> payload;            // field order for wait-for patterns: (object.reached ?id)
   Ends ends = Ends::none;
   std::string doc;
+  // The node event of the behaviour that is this skill event (skills/skill_server.hpp rules),
+  // e.g. search.finished from flow.report's search.found; empty: the same name.
+  std::string from;
 };
 
 struct SkillResult {

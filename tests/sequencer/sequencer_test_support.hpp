@@ -30,9 +30,9 @@ inline SkillDecl test_skill(const std::string& name, size_t args, bool with_resu
   d.server = "test";
   d.doc = "test skill";
   for (size_t i = 0; i < args; ++i) d.arguments.push_back("a" + std::to_string(i + 1));
-  d.events.push_back({name + ".done", {"value"}, SkillEvent::Ends::success, ""});
-  d.events.push_back({name + ".failed", {"reason"}, SkillEvent::Ends::failure, ""});
-  d.events.push_back({name + ".note", {"value"}, SkillEvent::Ends::none, ""});
+  d.events.push_back({name + ".done", {"value"}, SkillEvent::Ends::success, "", ""});
+  d.events.push_back({name + ".failed", {"reason"}, SkillEvent::Ends::failure, "", ""});
+  d.events.push_back({name + ".note", {"value"}, SkillEvent::Ends::none, "", ""});
   if (with_result) d.result = SkillResult{name + ".done", "value", false};
   d.file = "<test>";
   return d;
