@@ -45,8 +45,10 @@ class SkillServerTest : public ::testing::Test {
   }
 
   std::unique_ptr<Runtime> runtime() {
-    return std::make_unique<Runtime>(test_registry(), load_graph_file(dir_.path() / "base.json").graph,
-                                     RunOptions{.deterministic = true});
+    LoadResult r = load_graph_file(dir_.path() / "base.json");
+    if (r.ok()) r.errors = validate_graph(r.graph, test_registry());
+    for (const auto& e : r.errors) ADD_FAILURE() << format(e);
+    return std::make_unique<Runtime>(test_registry(), std::move(r.graph), RunOptions{.deterministic = true});
   }
 
   SkillBinding search() const {
