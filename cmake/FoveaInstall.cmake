@@ -19,7 +19,16 @@ set_target_properties(fovea_robot PROPERTIES EXPORT_NAME robot)
 set_target_properties(fovea_hw PROPERTIES EXPORT_NAME hw)
 set_target_properties(fovea PROPERTIES EXPORT_NAME fovea)
 
-install(TARGETS fovea_engine fovea_robot fovea_operators fovea_hw fovea
+# The skill server and the sequencer, when this build has them (the CLI links them).
+set(FOVEA_LAYER_TARGETS)
+foreach(layer skills sequencer)
+  if(TARGET fovea_${layer})
+    set_target_properties(fovea_${layer} PROPERTIES EXPORT_NAME ${layer})
+    list(APPEND FOVEA_LAYER_TARGETS fovea_${layer})
+  endif()
+endforeach()
+
+install(TARGETS fovea_engine fovea_robot fovea_operators fovea_hw ${FOVEA_LAYER_TARGETS} fovea
   EXPORT foveaTargets
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
@@ -27,7 +36,7 @@ install(TARGETS fovea_engine fovea_robot fovea_operators fovea_hw fovea
 
 # Headers keep their repository paths under include/fovea/ ("engine/graph.hpp"), which is the
 # INSTALL_INTERFACE include directory of fovea_engine.
-foreach(dir engine robot operators hw)
+foreach(dir engine robot operators hw skills sequencer)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/
     DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fovea/${dir}
     FILES_MATCHING PATTERN "*.hpp")
