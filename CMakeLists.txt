@@ -63,10 +63,12 @@ target_link_libraries(fovea_operators PUBLIC fovea_robot fovea_engine
   PRIVATE opencv_imgproc opencv_imgcodecs opencv_videoio spdlog::spdlog)
 fovea_warnings(fovea_operators)
 
-# The contour tracker's inner loops (Hausdorff search, ROI Canny) are optimised in every build type,
+# The contour tracker's inner loops (Hausdorff search, ROI Canny) and the colour threshold's vector
+# loop and blob moments (the recognition smoke run renders and segments 400 frames) are optimised in every build type,
 # like the renderer below: `fovea eval-track` and the ASan tests run them over hundreds of frames.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  set_source_files_properties(operators/track/hausdorff.cpp operators/edge/canny.cpp PROPERTIES COMPILE_OPTIONS "-O2")
+  set_source_files_properties(operators/track/hausdorff.cpp operators/edge/canny.cpp operators/color/threshold.cpp
+    operators/blob/extract.cpp PROPERTIES COMPILE_OPTIONS "-O2")
 endif()
 
 # ---- fovea_hw: device interfaces and back-ends, the simulated world and camera (hw/sim/) ----
@@ -82,8 +84,8 @@ fovea_warnings(fovea_hw)
 # optimised in every build type: unoptimised Eigen makes a Debug or ASan frame take seconds, and
 # the hw tests render hundreds of frames and plan thousands of arcs.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  set_source_files_properties(hw/sim/renderer.cpp hw/sim/scene.cpp hw/motion/nav_grid.cpp hw/motion/trajectory.cpp
-    PROPERTIES COMPILE_OPTIONS "-O2")
+  set_source_files_properties(hw/sim/renderer.cpp hw/sim/scene.cpp hw/sim/ground_truth.cpp hw/motion/nav_grid.cpp
+    hw/motion/trajectory.cpp PROPERTIES COMPILE_OPTIONS "-O2")
 endif()
 
 # ---- fovea_skills: skill runtime (declarations in skills/<server>/*.json, behaviours in graphs/) ----

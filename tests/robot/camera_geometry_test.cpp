@@ -53,9 +53,17 @@ TEST(CameraGeometry, FloorPointProjectsBackToItsPixel) {
   auto p = floor_point(*view, 100, 400);
   ASSERT_TRUE(p);
   const Eigen::Vector3d q = view->optical_to_world.inverse() * *p;
+  // Project back with the right camera's lens distortion (k1 k2 p1 p2 [k3], OpenCV's model).
   const auto& K = robot.right.K;
-  EXPECT_NEAR(K(0, 0) * q.x() / q.z() + K(0, 2), 100, 1e-6);
-  EXPECT_NEAR(K(1, 1) * q.y() / q.z() + K(1, 2), 400, 1e-6);
+  const auto& d = robot.right.dist;
+  const double x = q.x() / q.z(), y = q.y() / q.z(), r2 = x * x + y * y;
+  const double k3 = d.size() > 4 ? d[4] : 0.0;
+  const double radial = d.empty() ? 1.0 : 1 + d[0] * r2 + d[1] * r2 * r2 + k3 * r2 * r2 * r2;
+  const double p1 = d.empty() ? 0.0 : d[2], p2 = d.empty() ? 0.0 : d[3];
+  const double xd = x * radial + 2 * p1 * x * y + p2 * (r2 + 2 * x * x);
+  const double yd = y * radial + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y;
+  EXPECT_NEAR(K(0, 0) * xd + K(0, 2), 100, 1e-3);  // undistortPoints iterates: sub-millipixel
+  EXPECT_NEAR(K(1, 1) * yd + K(1, 2), 400, 1e-3);
 }
 
 TEST(CameraGeometry, AboveTheHorizonHasNoFloorPoint) {
