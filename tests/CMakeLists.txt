@@ -12,6 +12,18 @@ set(FOVEA_TEST_ENV
   "FOVEA_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
   "FOVEA_BUILD_DIR=${PROJECT_BINARY_DIR}")
 
+# One precompiled header for every test executable (pch/test_pch.hpp says why). It is built
+# once, by this otherwise empty target, and reused: the suites share its compile options.
+option(FOVEA_TEST_PCH "Precompile the test executables' common headers" ON)
+if(FOVEA_TEST_PCH)
+  add_executable(fovea_test_pch pch/pch_owner.cpp)
+  target_link_libraries(fovea_test_pch PRIVATE fovea_test_support)
+  target_compile_definitions(fovea_test_pch PRIVATE
+    FOVEA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FOVEA_BUILD_DIR="${PROJECT_BINARY_DIR}")
+  fovea_warnings(fovea_test_pch)
+  target_precompile_headers(fovea_test_pch PRIVATE pch/test_pch.hpp)
+endif()
+
 function(fovea_test_suite name dir)
   file(GLOB srcs CONFIGURE_DEPENDS ${dir}/*.cpp)
   if(NOT srcs)
@@ -22,6 +34,9 @@ function(fovea_test_suite name dir)
   target_compile_definitions(${name} PRIVATE
     FOVEA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FOVEA_BUILD_DIR="${PROJECT_BINARY_DIR}")
   fovea_warnings(${name})
+  if(FOVEA_TEST_PCH)
+    target_precompile_headers(${name} REUSE_FROM fovea_test_pch)
+  endif()
   add_dependencies(${name} fovea)
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES ENVIRONMENT "${FOVEA_TEST_ENV}" TIMEOUT 120)
 endfunction()
