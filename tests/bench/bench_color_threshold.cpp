@@ -46,27 +46,22 @@ const std::string kTable = FOVEA_SOURCE_DIR "/graphs/models/colors.json";
 // gradient, with Gaussian noise (σ = 8): specks and fragments for the size filter.
 const std::vector<cv::Mat>& frames() {
   static const std::vector<cv::Mat> all = [] {
-    const cv::Scalar paint[] = {{30, 30, 210}, {60, 170, 40}, {200, 70, 35}, {40, 210, 235},
-                                {30, 130, 240}, {185, 210, 220}, {128, 128, 128}};
-    cv::RNG rng(6);
-    std::vector<cv::Mat> out;
-    for (int f = 0; f < kDistinctFrames; ++f) {
-      cv::Mat frame(480, 640, CV_8UC3);
-      for (int y = 0; y < frame.rows; ++y) frame.row(y).setTo(cv::Scalar(150 + y / 12, 160 + y / 16, 170 + y / 10));
-      for (int s = 0; s < 24; ++s) {
-        const cv::Point c(rng.uniform(0, 640), rng.uniform(0, 480));
-        const cv::Scalar colour = paint[rng.uniform(0, 7)] * rng.uniform(0.6, 1.1);
-        if (s % 2 == 0) cv::circle(frame, c, rng.uniform(6, 50), colour, cv::FILLED);
-        else cv::rectangle(frame, cv::Rect(c.x, c.y, rng.uniform(6, 90), rng.uniform(6, 70)), colour, cv::FILLED);
-      }
-      cv::Mat noisy, noise(frame.size(), CV_16SC3);
-      rng.fill(noise, cv::RNG::NORMAL, 0, 8);
-      frame.convertTo(noisy, CV_16SC3);
-      noisy += noise;
-      noisy.convertTo(frame, CV_8UC3);
-      out.push_back(frame);
-    }
-    return out;
+    SceneRecipe r;
+    r.seed = 6;
+    r.background = {150, 160, 170};
+    r.shapes = 24;
+    r.min_extent = 6;
+    r.max_radius = 50;
+    r.max_width = 90;
+    r.max_height = 70;
+    r.noise_sigma = 8;
+    r.paint = [](cv::RNG& rng) {
+      static const cv::Scalar kPaint[] = {{30, 30, 210},  {60, 170, 40},   {200, 70, 35},  {40, 210, 235},
+                                          {30, 130, 240}, {185, 210, 220}, {128, 128, 128}};
+      const cv::Scalar base = kPaint[rng.uniform(0, 7)];
+      return cv::Scalar(base * rng.uniform(0.6, 1.1));
+    };
+    return synthetic_scenes(r, kDistinctFrames);
   }();
   return all;
 }
@@ -135,17 +130,6 @@ void BM_InRange(benchmark::State& state) {
 
 std::atomic<int64_t> g_blobs{0}, g_pixels{0};
 
-class FrameSource final : public Node {
- public:
-  static constexpr Out<cv::Mat> kImage{0};
-  static NodeSpec spec() {
-    return SpecBuilder("bench.frames", "Cycles over synthetic 640×480 BGR frames held in memory.")
-        .source(SourceKind::file)
-        .output(kImage, "image", "BGR8 frame");
-  }
-  void process(Context& ctx) override { ctx.out(kImage, frames()[static_cast<size_t>(ctx.wave().seq % kDistinctFrames)]); }
-};
-
 class CountBlobs final : public Node {
  public:
   static constexpr In<Blobs> kIn{0};
@@ -164,9 +148,10 @@ class CountBlobs final : public Node {
 
 const Registry& bench_registry() {
   static const Registry registry = [] {
+    MemoryFrames::frames = &frames();
     Registry r;
     register_builtin_operators(r);
-    r.add<FrameSource>();
+    r.add<MemoryFrames>();
     r.add<CountBlobs>();
     return r;
   }();
@@ -209,8 +194,8 @@ struct SegmentLoop {
         const cv::Rect box(stats.at<int>(l, cv::CC_STAT_LEFT), stats.at<int>(l, cv::CC_STAT_TOP),
                            stats.at<int>(l, cv::CC_STAT_WIDTH), stats.at<int>(l, cv::CC_STAT_HEIGHT));
         const cv::Moments mo = cv::moments(labels(box) == l, true);
-        blobs.push_back({mo.m00, mo.m10 / mo.m00 + box.x, mo.m01 / mo.m00 + box.y, mo.mu20 / mo.m00,
-                         mo.mu11 / mo.m00, mo.mu02 / mo.m00, box});
+        blobs.push_back({mo.m00, mo.m10 / mo.m00 + box.x, mo.m01 / mo.m00 + box.y, mo.mu20 / mo.m00, mo.mu11 / mo.m00,
+                         mo.mu02 / mo.m00, box});
       }
     }
     const size_t keep = std::min<size_t>(blobs.size(), kMaxBlobs);

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -112,11 +113,70 @@ inline double quantile(std::vector<double> samples, double q) {
   return samples[std::clamp<size_t>(rank, 1, samples.size()) - 1];
 }
 
+// ---- synthetic 640×480 scenes (bench_threshold_morph, bench_color_threshold, camera_frames) ----
+
+// A vertical gradient from `background` (BGR, brightening downwards), `shapes` filled shapes
+// (even: circles, odd: boxes) in colours from `paint`, then Gaussian noise of `noise_sigma`.
+// Same recipe, same frames: the seed fixes every draw.
+struct SceneRecipe {
+  uint64_t seed = 20240917;
+  cv::Scalar background{40, 50, 60};
+  int shapes = 12;
+  int min_extent = 10, max_radius = 60, max_width = 120, max_height = 90;  // pixels
+  double noise_sigma = 12;
+  std::function<cv::Scalar(cv::RNG&)> paint;  // empty: uniform over BGR
+};
+
+inline std::vector<cv::Mat> synthetic_scenes(const SceneRecipe& recipe, int count) {
+  cv::RNG rng(recipe.seed);
+  std::vector<cv::Mat> out;
+  for (int f = 0; f < count; ++f) {
+    cv::Mat frame(480, 640, CV_8UC3);
+    const cv::Scalar& b = recipe.background;
+    for (int y = 0; y < frame.rows; ++y) frame.row(y).setTo(cv::Scalar(b[0] + y / 12, b[1] + y / 16, b[2] + y / 10));
+    for (int s = 0; s < recipe.shapes; ++s) {
+      const cv::Point c(rng.uniform(0, 640), rng.uniform(0, 480));
+      const cv::Scalar colour =
+          recipe.paint ? recipe.paint(rng) : cv::Scalar(rng.uniform(0, 256), rng.uniform(0, 256), rng.uniform(0, 256));
+      if (s % 2 == 0) {
+        cv::circle(frame, c, rng.uniform(recipe.min_extent, recipe.max_radius), colour, cv::FILLED);
+      } else {
+        const int w = rng.uniform(recipe.min_extent, recipe.max_width);
+        cv::rectangle(frame, cv::Rect(c.x, c.y, w, rng.uniform(recipe.min_extent, recipe.max_height)), colour,
+                      cv::FILLED);
+      }
+    }
+    cv::Mat noisy, noise(frame.size(), CV_16SC3);
+    rng.fill(noise, cv::RNG::NORMAL, 0, recipe.noise_sigma);
+    frame.convertTo(noisy, CV_16SC3);
+    noisy += noise;
+    noisy.convertTo(frame, CV_8UC3);
+    out.push_back(frame);
+  }
+  return out;
+}
+
+// bench.frames — a file source cycling over the frames `MemoryFrames::frames` points at (shares
+// them, copies nothing). Set the pointer before building a graph; one set of frames per benchmark.
+class MemoryFrames final : public Node {
+ public:
+  static inline const std::vector<cv::Mat>* frames = nullptr;
+  static constexpr Out<cv::Mat> kImage{0};
+  static NodeSpec spec() {
+    return SpecBuilder("bench.frames", "Cycles over synthetic 640×480 BGR frames held in memory.")
+        .source(SourceKind::file)
+        .output(kImage, "image", "BGR8 frame");
+  }
+  void process(Context& ctx) override {
+    ctx.out(kImage, (*frames)[static_cast<size_t>(ctx.wave().seq) % frames->size()]);
+  }
+};
+
 // ---- 640×480 camera frames held in memory (bench_rewire, bench_control) ----
 
 // The 71 frames of MOT15 TUD-Campus (640×480, 25 Hz, ../shared/data, see its README), decoded
 // once. FOVEA_SHARED_DATA names another data folder. Without the file: synthetic 640×480 scenes
-// (gradient, shapes, noise), so the benchmarks still run; `real` says which.
+// (synthetic_scenes), so the benchmarks still run; `real` says which.
 struct CameraFrames {
   std::vector<cv::Mat> frames;
   bool real = false;
@@ -136,18 +196,7 @@ inline const CameraFrames& camera_frames() {
     for (cv::Mat f; video.isOpened() && video.read(f);)
       if (f.cols == 640 && f.rows == 480 && f.type() == CV_8UC3) out.frames.push_back(f.clone());
     out.real = !out.frames.empty();
-    cv::RNG rng(20240917);
-    while (out.frames.empty() || (!out.real && out.frames.size() < 8)) {
-      cv::Mat frame(480, 640, CV_8UC3);
-      for (int y = 0; y < frame.rows; ++y) frame.row(y).setTo(cv::Scalar(40 + y / 12, 50 + y / 16, 60 + y / 10));
-      for (int s = 0; s < 12; ++s)
-        cv::circle(frame, {rng.uniform(0, 640), rng.uniform(0, 480)}, rng.uniform(10, 60),
-                   cv::Scalar(rng.uniform(0, 256), rng.uniform(0, 256), rng.uniform(0, 256)), cv::FILLED);
-      cv::Mat noise(frame.size(), CV_8UC3);
-      rng.fill(noise, cv::RNG::UNIFORM, 0, 24);
-      frame += noise;
-      out.frames.push_back(frame);
-    }
+    if (!out.real) out.frames = synthetic_scenes(SceneRecipe{}, 8);
     return out;
   }();
   return all;

@@ -36,43 +36,9 @@ constexpr int kKernel = 5;       // opening kernel, pixels
 // Synthetic scenes: a dim gradient, bright and dark filled shapes, Gaussian noise (σ = 12) that
 // leaves specks around the threshold for the opening to remove. Same seed, same frames.
 const std::vector<cv::Mat>& frames() {
-  static const std::vector<cv::Mat> all = [] {
-    cv::RNG rng(20240917);
-    std::vector<cv::Mat> out;
-    for (int f = 0; f < kDistinctFrames; ++f) {
-      cv::Mat frame(480, 640, CV_8UC3);
-      for (int y = 0; y < frame.rows; ++y) frame.row(y).setTo(cv::Scalar(40 + y / 12, 50 + y / 16, 60 + y / 10));
-      for (int s = 0; s < 12; ++s) {
-        cv::Point c(rng.uniform(0, 640), rng.uniform(0, 480));
-        cv::Scalar colour(rng.uniform(0, 256), rng.uniform(0, 256), rng.uniform(0, 256));
-        if (s % 2 == 0) cv::circle(frame, c, rng.uniform(10, 60), colour, cv::FILLED);
-        else cv::rectangle(frame, cv::Rect(c.x, c.y, rng.uniform(10, 120), rng.uniform(10, 90)), colour, cv::FILLED);
-      }
-      cv::Mat noisy, noise(frame.size(), CV_16SC3);
-      rng.fill(noise, cv::RNG::NORMAL, 0, 12);
-      frame.convertTo(noisy, CV_16SC3);
-      noisy += noise;
-      noisy.convertTo(frame, CV_8UC3);
-      out.push_back(frame);
-    }
-    return out;
-  }();
+  static const std::vector<cv::Mat> all = synthetic_scenes(SceneRecipe{}, kDistinctFrames);
   return all;
 }
-
-// bench.frames — a file source cycling over the in-memory frames (shares them, copies nothing).
-class FrameSource final : public Node {
- public:
-  static constexpr Out<cv::Mat> kImage{0};
-  static NodeSpec spec() {
-    return SpecBuilder("bench.frames", "Cycles over synthetic 640×480 BGR frames held in memory.")
-        .source(SourceKind::file)
-        .output(kImage, "image", "BGR8 frame");
-  }
-  void process(Context& ctx) override {
-    ctx.out(kImage, frames()[static_cast<size_t>(ctx.wave().seq % kDistinctFrames)]);
-  }
-};
 
 // bench.threshold — cv::threshold, binary, to 0/255 (no colour threshold operator exists yet).
 class Threshold final : public Node {
@@ -113,9 +79,10 @@ class CountNonZero final : public Node {
 
 const Registry& bench_registry() {
   static const Registry registry = [] {
+    MemoryFrames::frames = &frames();
     Registry r;
     register_builtin_operators(r);
-    r.add<FrameSource>();
+    r.add<MemoryFrames>();
     r.add<Threshold>();
     r.add<CountNonZero>();
     return r;

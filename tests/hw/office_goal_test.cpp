@@ -15,9 +15,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string bin() { return test::fovea_bin(); }
-std::string src(const std::string& rel) { return test::source_path(rel); }
-
 std::vector<json> events_of(const fs::path& file) {
   std::vector<json> events;
   std::ifstream in(file);
@@ -27,8 +24,9 @@ std::vector<json> events_of(const fs::path& file) {
 
 TEST(OfficeGoal, TheRobotDrivesThroughTheDoorToTheGoal) {
   test::TempDir dir("fovea-office-goal");
-  auto r = test::run_process({bin(), "sim", src("graphs/scenarios/office.json"), src("graphs/office_goal.json"),
-                              "--out", dir.path().string(), "--seconds", "20", "-q"});
+  auto r = test::run_process({test::fovea_bin(), "sim", test::source_path("graphs/scenarios/office.json"),
+                              test::source_path("graphs/office_goal.json"), "--out", dir.path().string(), "--seconds",
+                              "20", "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.out;
   EXPECT_GT(fs::file_size(dir.path() / "map.png"), 1000u);
   EXPECT_TRUE(fs::exists(dir.path() / "frames" / "cam" / "image_00000.png"));

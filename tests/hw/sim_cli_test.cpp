@@ -16,9 +16,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string bin() { return test::fovea_bin(); }
-std::string src(const std::string& rel) { return test::source_path(rel); }
-
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::stringstream ss;
@@ -36,8 +33,13 @@ std::map<std::string, std::string> outputs(const fs::path& dir) {
 }
 
 test::ProcessResult sim(const fs::path& out, const std::vector<std::string>& extra) {
-  std::vector<std::string> argv{
-      bin(), "sim", src("graphs/scenarios/office.json"), src("graphs/sim_demo.json"), "--out", out.string(), "-q"};
+  std::vector<std::string> argv{test::fovea_bin(),
+                                "sim",
+                                test::source_path("graphs/scenarios/office.json"),
+                                test::source_path("graphs/sim_demo.json"),
+                                "--out",
+                                out.string(),
+                                "-q"};
   argv.insert(argv.end(), extra.begin(), extra.end());
   return test::run_process(argv);
 }
@@ -87,22 +89,22 @@ TEST(SimCli, BadScenarioIsReportedWithPosition) {
   test::TempDir dir("fovea-sim-bad");
   fs::path bad = dir.path() / "bad.json";
   std::ofstream(bad) << "{\"fovea_scenario\": 1,\n \"name\": \"x\"\n \"world\": {}}\n";
-  auto r = test::run_process(
-      {bin(), "sim", bad.string(), src("graphs/sim_demo.json"), "--out", (dir.path() / "o").string()});
+  auto r = test::run_process({test::fovea_bin(), "sim", bad.string(), test::source_path("graphs/sim_demo.json"),
+                              "--out", (dir.path() / "o").string()});
   EXPECT_EQ(r.exit_code, 2) << r.out;
   EXPECT_NE(r.out.find(bad.string() + ":3:"), std::string::npos) << r.out;
 
   fs::path wrong = dir.path() / "wrong.json";
   std::ofstream(wrong)
       << R"({"fovea_scenario": 1, "name": "x", "world": {"objects": [{"type": "sofa", "pos": [0, 0]}]}})";
-  r = test::run_process(
-      {bin(), "sim", wrong.string(), src("graphs/sim_demo.json"), "--out", (dir.path() / "o").string()});
+  r = test::run_process({test::fovea_bin(), "sim", wrong.string(), test::source_path("graphs/sim_demo.json"), "--out",
+                         (dir.path() / "o").string()});
   EXPECT_EQ(r.exit_code, 2) << r.out;
   EXPECT_NE(r.out.find("/world/objects/0/type"), std::string::npos) << r.out;
 }
 
 TEST(SimCli, Help) {
-  auto r = test::run_process({bin(), "sim", "--help"});
+  auto r = test::run_process({test::fovea_bin(), "sim", "--help"});
   EXPECT_EQ(r.exit_code, 0);
   for (const char* word : {"scenario", "graph", "--out", "--seconds", "--seed", "--threads"})
     EXPECT_NE(r.out.find(word), std::string::npos) << word << "\n" << r.out;
