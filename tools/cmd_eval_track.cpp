@@ -124,6 +124,8 @@ bool run_own(const EvalArgs& a, Registry& registry, Feed& feed, const Box& start
   LoadOptions lo = a.graph_options.load_options();
   const cv::Rect r = to_rect(start, feed.frames.front().size());
   lo.args["region"] = json::array({r.x, r.y, r.width, r.height});
+  const cv::Rect torso = to_rect(torso_of(start), feed.frames.front().size());
+  lo.args["torso"] = json::array({torso.x, torso.y, torso.width, torso.height});
   lo.args["video"] = a.video;
   LoadResult res = load_graph_file(a.graph, lo);
   if (res.ok()) {
@@ -289,11 +291,14 @@ int eval_track(EvalArgs a, const GlobalOptions& g) {
     const Box& start = t->boxes.begin()->second;
     for (auto& s : scores) {
       ++s.tracks;
+      const int frames0 = s.frames, centre0 = s.centre;
       if (s.name == "own") {
         if (!run_own(a, registry, feed, start, *t, s)) return kRuntimeFailure;
       } else {
         run_baseline(s.name, feed.frames, start, *t, s);
       }
+      if (!a.quiet && s.frames > frames0)
+        std::cerr << "  " << s.name << ": centre " << s.centre - centre0 << "/" << s.frames - frames0 << "\n";
     }
   }
   for (const auto& s : scores) std::cout << s.line() << "\n";
@@ -313,7 +318,8 @@ void add_eval_track(CLI::App& app, GlobalOptions& g) {
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--graph", a->graph,
-                  "tracker graph; its ${region} is set to each track's first box "
+                  "tracker graph; its ${region} is set to each track's first box and ${torso} to that "
+                  "box's shirt part (middle half of the width, 18-48 % of the height) "
                   "(default: graphs/behaviours/track_person.json)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--source", a->source, "node of the graph replaced by the frames in memory")->capture_default_str();

@@ -41,6 +41,8 @@ std::vector<const GtTrack*> eval_tracks(const std::map<int, GtTrack>& gt, size_t
   return out;
 }
 
+Box torso_of(const Box& b) { return {b[0] + 0.25 * b[2], b[1] + 0.18 * b[3], 0.5 * b[2], 0.3 * b[3]}; }
+
 double iou(const Box& a, const Box& b) {
   const double x0 = std::max(a[0], b[0]), y0 = std::max(a[1], b[1]);
   const double x1 = std::min(a[0] + a[2], b[0] + b[2]), y1 = std::min(a[1] + a[3], b[1] + b[3]);

@@ -26,6 +26,11 @@ std::map<int, GtTrack> read_mot_gt(const std::filesystem::path& file);
 // The protocol's selection: tracks with at least `min_boxes` boxes, by first frame then id.
 std::vector<const GtTrack*> eval_tracks(const std::map<int, GtTrack>& gt, size_t min_boxes);
 
+// The shirt part of a person's full-body box, the `${torso}` a tracker graph gets as its colour
+// startup region: the middle half of the width, from 18 % to 48 % of the height (head above,
+// legs below). One fixed rule for every sequence.
+Box torso_of(const Box& person);
+
 double iou(const Box& a, const Box& b);
 // The centre of `tracker` lies inside `truth` (edges included).
 bool centre_inside(const Box& tracker, const Box& truth);

@@ -7,6 +7,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "operators/color/startup_region.hpp"
+
 namespace fovea::ops {
 
 namespace {
@@ -41,6 +43,7 @@ NodeSpec ColorBlobTracker::spec() {
       .integer("iterations", 10, 1, 100, "probability image: mean-shift steps per frame")
       .choice("motion", "none", {"none", "constant_velocity"}, "predict the search window from the last two positions")
       .text("color", "person", "the output blob's color field")
+      .param({"region", ParamType::any_json, json::array(), {}, {}, {}, "probability image: first search window [x, y, w, h] ([] = whole image)", false})
       .event("person.lost", {"missed", "x", "y"}, "missed more than lost_frames frames in a row (x, y: last seen)")
       .event("person.found", {"x", "y", "missed"}, "detected again after person.lost");
 }
@@ -53,6 +56,7 @@ void ColorBlobTracker::configure(const Params& p) {
   window_ = p.get<double>("window");
   iterations_ = p.get<int>("iterations");
   motion_ = p.get<std::string>("motion") == "constant_velocity";
+  start_ = parse_region(p.at("region"), "track.color_blob: region");
   last_.reset();
   velocity_ = {0, 0};
   missed_ = 0;
@@ -89,6 +93,8 @@ std::optional<Blob> ColorBlobTracker::mean_shift(const cv::Mat& prob) const {
     const cv::Point2d c = predicted();
     const double w = std::max(8.0, last_->bbox[2] * window_), h = std::max(8.0, last_->bbox[3] * window_);
     window = cv::Rect(cvRound(c.x - w / 2), cvRound(c.y - h / 2), cvRound(w), cvRound(h)) & frame;
+  } else if (!last_ && start_ && !(*start_ & frame).empty()) {
+    window = *start_ & frame;  // the first frame: where the model was built
   } else {
     // No track: the largest region of non-zero probability seeds the window.
     auto seed = largest_blob(prob > 0);

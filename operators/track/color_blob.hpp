@@ -17,6 +17,9 @@
 //           motion (none|constant_velocity, default none)  predict the search window's centre
 //                  from the last two detections (pixels per frame); the paper has none
 //           color (string, default "person")  the blob's color field
+//           region (json [x, y, w, h] or [], default [])  probability image: the first search
+//                  window (the startup region the model was built from); [] = search the whole
+//                  image for the largest region, as after person.lost
 // Events:   person.lost {missed, x, y}  the (lost_frames + 1)-th miss in a row; x, y = last position
 //           person.found {x, y, missed}  the first detection after person.lost
 //
@@ -54,6 +57,7 @@ class ColorBlobTracker final : public Node {
   int min_pixels_ = 50, lost_frames_ = 5, iterations_ = 10;
   double window_ = 1.5;
   bool motion_ = false;
+  std::optional<cv::Rect> start_;  // the `region` parameter
   // Track state: last detection, its velocity (pixels per frame) and the misses since.
   std::optional<Blob> last_;
   cv::Point2d velocity_{0, 0};

@@ -225,10 +225,11 @@ void TrackHausdorff::configure(const Params& p) {
 
 void TrackHausdorff::update(const Params& p) { read_dynamic(p); }
 
-bool TrackHausdorff::initialise(const cv::Mat& edges, const std::array<int, 4>& box) {
+bool TrackHausdorff::initialise(const cv::Mat& edges, const cv::Mat* mask, const std::array<int, 4>& box) {
   const cv::Rect r = cv::Rect(box[0], box[1], box[2], box[3]) & cv::Rect(0, 0, edges.cols, edges.rows);
   std::vector<cv::Point> pts;
-  if (r.area() > 0) cv::findNonZero(edges(r), pts);
+  if (r.area() > 0 && mask) cv::findNonZero(edges(r) & (*mask)(r), pts);  // only where the person may be
+  else if (r.area() > 0) cv::findNonZero(edges(r), pts);
   if (pts.size() < static_cast<size_t>(min_points_)) return false;
   for (auto& p : pts) p += r.tl();
   model_ = thin_out(std::move(pts), static_cast<size_t>(max_points_));
@@ -239,7 +240,9 @@ bool TrackHausdorff::initialise(const cv::Mat& edges, const std::array<int, 4>& 
 }
 
 std::vector<cv::Point> TrackHausdorff::candidates(const Blobs* roi) const {
-  const cv::Point pred = predict_ ? velocity_ : cv::Point(0, 0);
+  // With predict the person keeps moving while unmatched (occluded): the model stays where it
+  // was last matched, so the prediction is the last translation times the frames since.
+  const cv::Point pred = predict_ ? velocity_ * (misses_ + 1) : cv::Point(0, 0);
   if (!roi || roi->empty()) return spiral_translations(pred, search_);
   // Model centre inside the roi box, nearest to the prediction first.
   const cv::Rect mb = bounds(model_);
@@ -289,7 +292,7 @@ void TrackHausdorff::process(Context& ctx) {
   else if (model_.empty() && start_region_) init = start_region_;
   if (init) {
     // The startup frame: the model is what is there; report it as a perfect match.
-    const bool ok = initialise(*edges, *init);
+    const bool ok = initialise(*edges, mask, *init);
     report(ctx, ok ? std::optional<HausdorffMatch>(HausdorffMatch{{0, 0}, 0}) : std::nullopt);
     return;
   }
@@ -305,7 +308,7 @@ void TrackHausdorff::process(Context& ctx) {
     auto next = edge_points_near(matched, *edges, mask, delta_);
     // The blob is where the matched model is; the model follows shape changes (eq. 3).
     model_ = std::move(matched);
-    velocity_ = m->translation;
+    velocity_ = cv::Point(m->translation.x / (misses_ + 1), m->translation.y / (misses_ + 1));  // per frame
     if (lost_) {
       const cv::Rect r = bounds(model_);
       ctx.emit("person.found", {{"distance", m->distance}, {"x", r.x + r.width / 2}, {"y", r.y + r.height / 2}});

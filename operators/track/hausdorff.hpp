@@ -11,7 +11,8 @@
 //           mask   (image, trigger, optional)  mono8: edge pixels where it is 0 never enter the
 //                                              model update (dilated colour blob plus a head
 //                                              rectangle, fig. 12), so the model cannot grow
-//                                              without bound
+//                                              without bound; also the startup model is taken
+//                                              only where it is non-zero
 // Outputs:  blobs    (blobs)  the person: bbox and centroid of the matched model, size = model
 //                             points; an empty list in a frame without a match
 //           distance (json)   {"found", "distance" (h_K at the best translation, px, or null),
@@ -26,7 +27,8 @@
 //           search       (int 1..200, default 16, dynamic)  translations tried: |dx|, |dy| ≤
 //                        search around the predicted position
 //           predict      (bool, default false)  predict the position with the last translation
-//                        (constant velocity) instead of "where it was"
+//                        (constant velocity) instead of "where it was"; after m frames without a
+//                        match, m + 1 times that translation (the person walks on while occluded)
 //           min_points   (int 1..100000, default 20)  a model with fewer points is not updated
 //                        (the matched one is kept) and a region with fewer does not initialise
 //           max_points   (int 0..1000000, default 800, dynamic)  the model keeps at most this
@@ -91,7 +93,7 @@ class TrackHausdorff final : public Node {
 
  private:
   void read_dynamic(const Params& p);
-  bool initialise(const cv::Mat& edges, const std::array<int, 4>& box);
+  bool initialise(const cv::Mat& edges, const cv::Mat* mask, const std::array<int, 4>& box);
   std::vector<cv::Point> candidates(const Blobs* roi) const;
   void report(Context& ctx, const std::optional<HausdorffMatch>& m);
 
