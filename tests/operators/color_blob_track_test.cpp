@@ -142,3 +142,23 @@ TEST(ColorBlobTracker, ConstantVelocityKeepsAFastPerson) {
 
 }  // namespace
 }  // namespace fovea::testing
+
+namespace fovea::testing {
+namespace {
+
+TEST(ColorBlobTracker, StartupRegionPicksThePersonBesideALargerRegion) {
+  // The first frame holds the person and a larger region of the same colour; without a startup
+  // region the whole-image search takes the larger one, with it the person.
+  const cv::Mat p = probability({40, 60}, true);
+  NodeHarness whole = tracker();
+  EXPECT_GT(step_prob(whole, p).x, 100);
+  NodeHarness started = tracker({{"region", {28, 48, 24, 24}}});
+  const cv::Point2d at = step_prob(started, p);
+  EXPECT_NEAR(at.x, 39.5, 0.01);
+  EXPECT_NEAR(at.y, 59.5, 0.01);
+  EXPECT_NEAR(step_prob(started, p).x, 39.5, 0.01);  // and keeps it
+  EXPECT_THROW(tracker({{"region", {1, 2, 3}}}), std::exception);
+}
+
+}  // namespace
+}  // namespace fovea::testing

@@ -201,6 +201,22 @@ TEST(TrackHausdorff, MaskedUpdateLeavesMaskedEdgesOut) {
   EXPECT_EQ(h.out<Blobs>("blobs")->at(0).size, static_cast<double>(model.size()));
 }
 
+TEST(TrackHausdorff, MaskedStartupModelKeepsOnlyThePerson) {
+  // The startup region holds the bars and background clutter at x = 110; the mask (colour plus
+  // head) says where the person is, so only the bars start the model.
+  auto edges = bars();
+  for (int y = 30; y < 90; y += 3) edges.emplace_back(110, y);
+  NodeHarness h(builtin_registry(), "track.hausdorff", {{"region", {30, 20, 90, 80}}});
+  cv::Mat mask(kH, kW, CV_8UC1, cv::Scalar(0));
+  mask(cv::Rect(0, 0, 105, kH)) = 255;
+  h.push("edges", frame_of(edges));
+  h.push("mask", mask);
+  ASSERT_TRUE(h.step()) << h.error();
+  const auto& m = tracker(h).model();
+  EXPECT_EQ(m.size(), bars().size());
+  EXPECT_EQ(std::count_if(m.begin(), m.end(), [](cv::Point p) { return p.x >= 105; }), 0);
+}
+
 TEST(TrackHausdorff, RoiSearchesWhereTheWindowCannotReach) {
   const auto model = bars();
   auto far = model;
