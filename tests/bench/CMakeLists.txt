@@ -28,7 +28,8 @@ target_compile_definitions(bench_render PRIVATE FOVEA_SOURCE_DIR="${PROJECT_SOUR
 # The contour tracker (issue 7) beside OpenCV's Canny + distance transform; TUD-Campus frames.
 fovea_benchmark(bench_hausdorff)
 target_link_libraries(bench_hausdorff PRIVATE opencv_videoio)
-target_compile_definitions(bench_hausdorff PRIVATE FOVEA_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+target_compile_definitions(bench_hausdorff PRIVATE FOVEA_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+  FOVEA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Colour threshold and blob extraction (issue 6); the colour table comes from graphs/models/.
 fovea_benchmark(bench_color_threshold)

@@ -6,6 +6,11 @@
 //   BM_ContourLoop/roi     the same operators' work by direct calls, Canny only on the person's
 //                          box grown by 16 px (the combination of fig. 12: colour gives the box)
 //   BM_HausdorffSearch     translation search + model update alone, on precomputed edges
+//   BM_CombinedGraph       engine graph graphs/behaviours/track_person_combined.json (colour
+//                          histogram + mean-shift → person mask → Canny on the mask's box →
+//                          track.hausdorff with the masked update; paper fig. 12), its camera
+//                          replaced by bench.camera; ${region} the person's box, ${torso} its
+//                          shirt part as `fovea eval-track` sets them
 //   BM_CannyDistanceTransform   baseline: cvtColor + Canny + distanceTransform(DIST_L2, 3×3) on
 //                          the full frame, per frame
 //
@@ -15,6 +20,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "engine/graph.hpp"
 #include "engine/registry.hpp"
 #include "engine/runtime.hpp"
 #include "operators/edge/canny.hpp"
@@ -55,6 +61,35 @@ void BM_ContourGraph(benchmark::State& state) {
   opt.threads = 1;
   opt.max_frames = kFrames;
   run_graph_iterations(state, registry(), graph, opt);
+  state.counters["ms_per_frame"] = per_unit(static_cast<double>(kFrames) / 1000.0);
+  state.SetLabel(camera_frames().real ? "TUD-Campus" : "synthetic");
+}
+
+void BM_CombinedGraph(benchmark::State& state) {
+  cv::setNumThreads(1);
+  LoadOptions lo;
+  lo.args["region"] = json::array({kPerson.x, kPerson.y, kPerson.width, kPerson.height});
+  // tools/eval_track.cpp torso_of(): the middle half of the width, 18 % to 48 % of the height.
+  lo.args["torso"] = json::array({kPerson.x + kPerson.width / 4, kPerson.y + kPerson.height * 18 / 100,
+                                  kPerson.width / 2, kPerson.height * 30 / 100});
+  LoadResult r = load_graph_file(std::filesystem::path(FOVEA_SOURCE_DIR) / "graphs/behaviours/track_person_combined.json", lo);
+  if (r.ok()) {
+    auto& cam = r.graph.nodes.at("camera");
+    cam.type = "bench.camera";
+    cam.params = json::object();
+    cam.param_origin.clear();
+    r.errors = validate_graph(r.graph, registry());
+  }
+  if (!r.ok()) {
+    std::string what = "track_person_combined.json does not load:";
+    for (const auto& d : r.errors) what += "\n  " + format(d);
+    throw std::logic_error(what);
+  }
+  RunOptions opt;
+  opt.deterministic = true;
+  opt.threads = 1;
+  opt.max_frames = kFrames;
+  run_graph_iterations(state, registry(), r.graph, opt);
   state.counters["ms_per_frame"] = per_unit(static_cast<double>(kFrames) / 1000.0);
   state.SetLabel(camera_frames().real ? "TUD-Campus" : "synthetic");
 }
@@ -142,6 +177,7 @@ void BM_CannyDistanceTransform(benchmark::State& state) {
 }
 
 BENCHMARK(BM_ContourGraph)->Name("BM_ContourGraph/full")->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CombinedGraph)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ContourLoop)->Name("BM_ContourLoop/roi")->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_HausdorffSearch)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CannyDistanceTransform)->UseRealTime()->Unit(benchmark::kMillisecond);
