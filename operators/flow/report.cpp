@@ -8,7 +8,8 @@ NodeSpec Report::spec() {
       .text("event", "report", "the event's name")
       .text("field", "id", "identifier field of an element; elements without it are ignored")
       .flag("once", true, "fire the first time only; off: whenever the set of identifiers changes")
-      .integer("min_count", 1, 1, {}, "identifiers needed before it fires")
+      .integer("min_count", 1, 0, {}, "identifiers needed before it fires (0: an empty list fires too)")
+      .integer("max_count", -1, -1, {}, "at most this many identifiers for it to fire; -1: no limit")
       .event("<event>", {"ids", "objects"}, "the identifiers (sorted) and the elements that carry them");
 }
 
@@ -17,6 +18,7 @@ void Report::configure(const Params& p) {
   field_ = p.get<std::string>("field");
   once_ = p.get<bool>("once");
   min_count_ = p.get<int64_t>("min_count");
+  max_count_ = p.get<int64_t>("max_count");
   if (event_.empty()) throw ConfigError("event: must not be empty");
   fired_ = false;
   last_.clear();
@@ -33,7 +35,9 @@ void Report::process(Context& ctx) {
     ids.insert(e[field_].is_string() ? e[field_].get<std::string>() : e[field_].dump());
     objects.push_back(e);
   }
-  if (static_cast<int64_t>(ids.size()) < min_count_ || ids == last_) return;
+  const auto count = static_cast<int64_t>(ids.size());
+  if (count < min_count_ || (max_count_ >= 0 && count > max_count_)) return;
+  if (fired_ && ids == last_) return;  // unchanged since the last report
   last_ = ids;
   fired_ = true;
   ctx.emit(event_, {{"ids", json(std::vector<std::string>(ids.begin(), ids.end()))}, {"objects", objects}});

@@ -9,7 +9,9 @@
 //                              form (DESIGN §13), so any list type works
 // Outputs:  none
 // Params:   event (string, default "report"), field (string, default "id": elements without it
-//           are ignored), once (bool, default true), min_count (integer, default 1)
+//           are ignored), once (bool, default true), min_count (integer, default 1),
+//           max_count (integer, default -1 = no limit). min_count 0 with max_count 0 reports
+//           the first EMPTY list: the reset skill ends on the database's empty entries
 // Events:   <event> {ids, objects}
 
 #include <set>
@@ -30,7 +32,7 @@ class Report final : public Node {
  private:
   std::string event_, field_;
   bool once_ = true, fired_ = false;
-  int64_t min_count_ = 1;
+  int64_t min_count_ = 1, max_count_ = -1;
   std::set<std::string> last_;
 };
 

@@ -1,6 +1,8 @@
 #include "operators/geometry/gaze_sweep.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 
 namespace fovea::ops {
 
@@ -11,6 +13,7 @@ NodeSpec GazeSweep::spec() {
   return SpecBuilder("gaze.sweep", "Sweeps the PTU over a grid of gaze directions once, collecting what it sees.")
       .input(kState, "state", InputMode::trigger, "PTU state")
       .input(kSeen, "seen", InputMode::latest, "objects seen meanwhile (array elements with an \"id\")", true)
+      .input(kEntries, "entries", InputMode::latest, "database entries: only ids still in them are reported", true)
       .output(kCmd, "cmd", "absolute PTU target")
       .param(pan)
       .param(tilt)
@@ -59,6 +62,16 @@ void GazeSweep::collect(const Packet& seen) {
     if (o.is_object() && o.contains("id")) ids_.insert(o["id"].is_string() ? o["id"].get<std::string>() : o["id"].dump());
 }
 
+std::vector<std::string> GazeSweep::report(const JsonValue* entries) const {
+  if (!entries || !entries->value.is_array()) return {ids_.begin(), ids_.end()};
+  std::set<std::string> live;
+  for (const auto& e : entries->value)
+    if (e.is_object() && e.contains("id")) live.insert(e["id"].is_string() ? e["id"].get<std::string>() : e["id"].dump());
+  std::vector<std::string> out;
+  std::ranges::copy_if(ids_, std::back_inserter(out), [&](const std::string& id) { return live.contains(id); });
+  return out;
+}
+
 void GazeSweep::process(Context& ctx) {
   const PtuState& s = *ctx.in(kState);
   if (arrived_at_ >= 0) collect(ctx.packet(kSeen));  // only what is seen while standing at a position
@@ -75,7 +88,7 @@ void GazeSweep::process(Context& ctx) {
         arrived_at_ = -1;
       } else {
         finished_ = true;
-        ctx.emit("sweep.finished", {{"ids", json(std::vector<std::string>(ids_.begin(), ids_.end()))},
+        ctx.emit("sweep.finished", {{"ids", json(report(ctx.in(kEntries)))},
                                 {"positions", grid_.size()}});
       }
     }

@@ -7,6 +7,11 @@
 // Inputs:   state (ptu_state, trigger)  the PTU's state: each one advances the sweep
 //           seen  (any, latest, optional) objects seen meanwhile (e.g. objects.database's
 //                                       `objects`): every array element with an "id" is collected
+//           entries (json, latest, optional) the database's entries (objects.database `entries`):
+//                                       when connected, the report keeps only the collected ids
+//                                       that are still entries at the end — the database replaces
+//                                       an id when a later view classifies the object differently,
+//                                       and a replaced id names nothing any more
 // Outputs:  cmd   (ptu_cmd)             the current target, absolute, on every state (so the
 //                                       PTU's command deadline never fires during a sweep)
 // Params:   pan (json list of rad, default [-1.2, -0.6, 0, 0.6, 1.2]), tilt (json list of rad,
@@ -30,6 +35,7 @@ class GazeSweep final : public Node {
  public:
   static constexpr In<PtuState> kState{0};
   static constexpr In<AnyPacket> kSeen{1};
+  static constexpr In<JsonValue> kEntries{2};
   static constexpr Out<PtuCmd> kCmd{0};
   static NodeSpec spec();
 
@@ -41,6 +47,7 @@ class GazeSweep final : public Node {
     double pan, tilt;
   };
   void collect(const Packet& seen);
+  std::vector<std::string> report(const JsonValue* entries) const;
 
   std::vector<Target> grid_;
   double dwell_ = 1, tolerance_ = 0.02;

@@ -15,6 +15,7 @@ NodeSpec ObjectsDatabase::spec() {
       .input(kObjectsIn, "objects", InputMode::trigger, "classified objects with pos3d (frame pose = view)", true)
       .input(kRequest, "request", InputMode::trigger, "{\"id\": \"obj-N\"}: answered on reply", true)
       .input(kReset, "reset", InputMode::trigger, "any packet empties the database", true)
+      .input(kTick, "tick", InputMode::trigger, "runs the node without a classifier (the base behaviour's odometry); changes nothing", true)
       .output(kObjects, "objects", "the objects with their identifiers")
       .output(kEntries, "entries", "every entry of the database (array)")
       .output(kReply, "reply", "the entry a request asked for, or {\"id\", \"error\"}")

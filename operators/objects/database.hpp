@@ -7,6 +7,11 @@
 //                                                 frame's pose gives the field of view
 //           request (json, trigger, optional)     {"id": "obj-7"}: answered on `reply`
 //           reset   (any, trigger, optional)      any packet empties the database
+//           tick    (any, trigger, optional)      lets the node run with no classifier connected:
+//                                                 the base behaviour (graphs/behaviours/robot.json)
+//                                                 holds the database, so its entries outlive every
+//                                                 vision skill, and wires the odometry here; a tick
+//                                                 alone changes and sends nothing
 // Outputs:  objects (objects)  the input objects with `id` filled in (those with a pos3d)
 //           entries (json)     the whole database (array of entries) after each objects/reset wave
 //           reply   (json)     the entry asked for: id, type, color, pos3d, pos2d, distance,
@@ -40,6 +45,7 @@ class ObjectsDatabase final : public Node {
   static constexpr In<Objects> kObjectsIn{0};
   static constexpr In<JsonValue> kRequest{1};
   static constexpr In<AnyPacket> kReset{2};
+  static constexpr In<AnyPacket> kTick{3};
   static constexpr Out<Objects> kObjects{0};
   static constexpr Out<JsonValue> kEntries{1};
   static constexpr Out<JsonValue> kReply{2};

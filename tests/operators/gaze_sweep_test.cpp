@@ -59,6 +59,20 @@ TEST(GazeSweep, ReportsEveryIdSeenWhileStandingOnceAtTheEnd) {
   EXPECT_DOUBLE_EQ(h.out<PtuCmd>("cmd")->pan, 1.0);  // keeps holding the last position
 }
 
+TEST(GazeSweep, WithEntriesReportsOnlyIdsTheDatabaseStillHolds) {  // fullsearch: obj-1 was replaced
+  NodeHarness h(builtin_registry(), "gaze.sweep", {{"pan", {0.0}}, {"tilt", {-0.3}}, {"dwell", 0.5}});
+  h.push("seen", JsonValue{json::array({{{"id", "obj-1"}}, {{"id", "obj-2"}}})});
+  step(h, at(0, -0.3), 0);
+  h.push("seen", JsonValue{json::array({{{"id", "obj-3"}}, {{"id", "obj-2"}}})});
+  h.push("entries", JsonValue{json::array({{{"id", "obj-2"}}, {{"id", "obj-3"}}, {{"id", "obj-4"}}})});
+  step(h, at(0, -0.3), 0.5);
+  ASSERT_EQ(count_events(h.all_events(), "sweep.finished"), 1);
+  for (const auto& e : h.all_events())
+    if (e.name == "sweep.finished") {
+      EXPECT_EQ(e.payload["ids"], json::array({"obj-2", "obj-3"}));
+    }
+}
+
 TEST(GazeSweep, BadGridsAreConfigurationErrors) {
   EXPECT_THROW(NodeHarness(builtin_registry(), "gaze.sweep", {{"pan", json::array()}}), std::exception);
   EXPECT_THROW(NodeHarness(builtin_registry(), "gaze.sweep", {{"tilt", {"up"}}}), std::exception);

@@ -159,6 +159,18 @@ TEST(ObjectsDatabase, ResetRetractsEverythingAndIdentifiersAreNeverReused) {
   EXPECT_EQ(observe(h, {placed("ball", "red", 1, 0)}, base_pose(0, 0, 0)), Lines{"obj-3"});
 }
 
+TEST(ObjectsDatabase, ATickAloneChangesAndSendsNothing) {  // the base behaviour's trigger
+  NodeHarness h = database();
+  observe(h, {placed("ball", "red", 1, 0)}, base_pose(0, 0, 0));
+  h.push("tick", JsonValue{json::object()});
+  ASSERT_TRUE(h.step()) << h.error();
+  EXPECT_TRUE(h.events().empty());
+  EXPECT_EQ(h.out<JsonValue>("entries"), nullptr);
+  EXPECT_EQ(h.out<Objects>("objects"), nullptr);
+  auto db = dynamic_cast<ops::ObjectsDatabase&>(h.node()).database();
+  EXPECT_EQ(db->entries().size(), 1u);
+}
+
 TEST(ObjectsDatabase, TheSkillsQueryTheDatabaseInCpp) {
   NodeHarness h = database();
   observe(h, {placed("ball", "red", 1, 0)}, base_pose(0, 0, 0));

@@ -37,6 +37,21 @@ TEST(Report, WithoutOnceFiresWhenTheSetChanges) {
   EXPECT_EQ(push(json::array({{{"id", 8}}, {{"id", 9}}})), json::array({"8", "9"}));
 }
 
+TEST(Report, MaxCountZeroReportsTheFirstEmptyList) {  // the reset skill's end
+  NodeHarness h(builtin_registry(), "flow.report", {{"event", "database.empty"}, {"min_count", 0}, {"max_count", 0}});
+  h.push("in", JsonValue{json::array({{{"id", "obj-1"}}})});
+  ASSERT_TRUE(h.step()) << h.error();
+  EXPECT_TRUE(h.events().empty());
+  h.push("in", JsonValue{json::array()});
+  ASSERT_TRUE(h.step());
+  ASSERT_EQ(h.events().size(), 1u);
+  EXPECT_EQ(h.events()[0].name, "database.empty");
+  EXPECT_EQ(h.events()[0].payload["ids"], json::array());
+  h.push("in", JsonValue{json::array()});
+  ASSERT_TRUE(h.step());
+  EXPECT_TRUE(h.events().empty());  // once
+}
+
 TEST(Report, NonListInputIsIgnored) {
   NodeHarness h(builtin_registry(), "flow.report", {{"event", "x"}});
   h.push("in", JsonValue{json{{"id", "a"}}});
