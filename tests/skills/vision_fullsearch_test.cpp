@@ -32,13 +32,17 @@ TEST_F(VisionFullsearch, FindsEveryObjectOfTheListInTheOffice) {
   };
   json list = json::array();
   for (const auto& [o, _] : wanted) list.push_back(o);
+  // The half of the default grid that faces the room (the other pans look at the walls 1.2 m
+  // away): 4 × 2 positions keep the test short under ASan.
+  json args = list_args(list);
+  args["pan"] = {-0.6, 0.0, 0.6, 1.2};
   uint64_t search = 0;
-  run(30, [&](int64_t waves) { if (waves == 1) search = activate("fullsearch", list_args(list)); },
+  run(30, [&](int64_t waves) { if (waves == 1) search = activate("fullsearch", args); },
       [&] { return event("search.finished") != nullptr; });
   const skills::SkillEvent* done = event("search.finished", search);
   ASSERT_TRUE(done) << "the sweep did not finish";
   EXPECT_EQ(done->end, skills::SkillEvent::End::succeeded);
-  EXPECT_EQ(done->payload["positions"], 14);
+  EXPECT_EQ(done->payload["positions"], 8);
   const auto robot = world_->robot_at(done->stamp);
   EXPECT_NEAR(robot.pose.x, 1.2, 1e-6) << "the base stood still";
   EXPECT_NEAR(robot.pose.y, 1.2, 1e-6);

@@ -53,7 +53,7 @@ inline std::vector<skills::SkillBinding> vision_skills() {
   return {
       {"search-object", b / "search.json", {"type", "color"},
        {{"search.found", "search.finished", Then::succeed}, {"sweep.finished", "search.failed", Then::fail}}},
-      {"fullsearch", b / "fullsearch.json", {"objectlist", "colors"}, {{"sweep.finished", "search.finished", Then::succeed}}},
+      {"fullsearch", b / "fullsearch.json", {"objectlist", "colors", "pan", "tilt"}, {{"sweep.finished", "search.finished", Then::succeed}}},
       {"track", b / "track.json", {"objectid", "type", "color"}, {{"object.lost", "object.lost", Then::fail}}},
       {"follow-object", b / "follow.json", {"objectid", "type", "color"},
        {{"object.reached", "object.reached", Then::succeed}, {"object.lost", "object.lost", Then::fail}}},
