@@ -56,16 +56,8 @@ TEST_F(Figure19, ObjectLostFailsTheRapWithTheEvent) {
 class BoxFromStack : public ::testing::Test {
  protected:
   BoxFromStack() {
-    lib.load_text(R"(
-      (define-rap (fetch-box ?box)
-        (method (context (box ?box))
-          (task-net (sequence (get (plan (holding ?box) :time-limit 5))
-                              (say "I have the box")))))
-      ; the stand-in manipulation skills keep the blocks-world facts up to date
-      (define-rap (unstack-box ?x ?y)
-        (method (task-net (sequence (unstack ?x ?y) (retract (on ?x ?y)) (tell (holding ?x)))))))",
-                  "boxes.rap", test::repository_skills());
-    for (const char* f : {"(box a)", "(box b)", "(box c)", "(on c b)", "(on b a)", "(ontable a)", "(clear c)", "(handempty)"})
+    lib.load_text(test::kBoxesRap, "boxes.rap", test::repository_skills());
+    for (const char* f : test::kStackFacts)
       kb.tell(read_one(f));
   }
   TaskNetLibrary lib;
@@ -98,13 +90,7 @@ TEST_F(BoxFromStack, PlanIsSplicedAndExecuted) {
   for (const char* action : {"unstack", "put-down", "unstack", "put-down", "pick-up"})
     tick({ev("grasp.done", {{"action", action}})});
   EXPECT_EQ(agenda.state(id), TaskState::succeeded) << agenda.trace().str();
-  EXPECT_EQ(commands,
-            "activate call=1 (unstack c b)\n"
-            "deactivate call=1 unstack\nactivate call=2 (put-down c)\n"
-            "deactivate call=2 put-down\nactivate call=3 (unstack b a)\n"
-            "deactivate call=3 unstack\nactivate call=4 (put-down b)\n"
-            "deactivate call=4 put-down\nactivate call=5 (pick-up a)\n"
-            "deactivate call=5 pick-up\nactivate call=6 (say \"I have the box\")\n");
+  EXPECT_EQ(commands, test::kBoxFromStackCommands);
   EXPECT_EQ(planner.log, (std::vector<std::string>{"start 1 (holding a) limit 5", "result 1 solved"}));
   EXPECT_NE(planner.last_snapshot.str().find("(on b a)\n(on c b)\n"), std::string::npos) << planner.last_snapshot.str();
   test::expect_golden("box_from_stack.trace", agenda.trace().str());

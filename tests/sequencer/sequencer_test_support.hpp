@@ -6,6 +6,7 @@
 
 #include <deque>
 #include <fstream>
+#include <initializer_list>
 #include <map>
 #include <sstream>
 #include <string>
@@ -21,6 +22,29 @@ inline constexpr const char* kFigure19 =
     "(define-rap (goto-object ?objectid) (method (context (object ?type ?objectid ?color ?d))\n"
     "(task-net (sequence (t1 (follow-object ?objectid)) (t2 (search-object ?type ?color => ?object))\n"
     "(t3 (move-to-object-blind ?object ?d))))))\n";
+
+// Getting a box out of a stack with (plan ...) (issue 8, done-when 4): the scripted-planner and
+// the real-planner tests run the same task nets over the same blocks-world facts.
+inline constexpr const char* kBoxesRap = R"(
+  (define-rap (fetch-box ?box)
+    (method (context (box ?box))
+      (task-net (sequence (get (plan (holding ?box) :time-limit 5))
+                          (say "I have the box")))))
+  ; the stand-in manipulation skills keep the blocks-world facts up to date
+  (define-rap (unstack-box ?x ?y)
+    (method (task-net (sequence (unstack ?x ?y) (retract (on ?x ?y)) (tell (holding ?x)))))))";
+// A stack c on b on a: the box to fetch is at the bottom, so the planner must clear it first.
+inline constexpr std::initializer_list<const char*> kStackFacts = {
+    "(box a)", "(box b)", "(box c)", "(on c b)", "(on b a)", "(ontable a)", "(clear c)", "(handempty)"};
+
+// What fetching box a gives the skills: the five-step plan, then say.
+inline constexpr const char* kBoxFromStackCommands =
+    "activate call=1 (unstack c b)\n"
+    "deactivate call=1 unstack\nactivate call=2 (put-down c)\n"
+    "deactivate call=2 put-down\nactivate call=3 (unstack b a)\n"
+    "deactivate call=3 unstack\nactivate call=4 (put-down b)\n"
+    "deactivate call=4 put-down\nactivate call=5 (pick-up a)\n"
+    "deactivate call=5 pick-up\nactivate call=6 (say \"I have the box\")\n";
 
 // A skill `name` with `args` arguments, ending with `<name>.done` (payload: value) or
 // `<name>.failed` (payload: reason); its result is the `value` of the done event.
