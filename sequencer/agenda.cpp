@@ -346,6 +346,11 @@ void Agenda::deliver(const AgendaEvent& e) {
     if (t.state != TaskState::running) continue;  // ended by an earlier delivery of this event
     if (t.skill && t.call) {
       if (e.call ? e.call != t.call : (!e.skill.empty() && e.skill != t.skill->name)) continue;
+      if (e.name == kSkillFailed) {  // the glue could not activate it: refused, conflict, bad argument
+        const json& why = e.payload.contains("reason") ? e.payload["reason"] : e.payload;
+        finish(id, TaskState::failed, "skill " + t.skill->name + " not activated: " + (why.is_string() ? why.get<std::string>() : why.dump()));
+        continue;
+      }
       const SkillEvent* ev = t.skill->event(e.name);
       if (!ev || ev->ends == SkillEvent::Ends::none) continue;
       if (ev->ends == SkillEvent::Ends::failure) {

@@ -28,6 +28,11 @@ struct AgendaEvent {
   std::string str() const;  // object.reached {"id":"b1"}
 };
 
+// Sent by the skill glue (sequencer/skill_bridge.hpp) for a call it could not activate — the
+// skill server refused it (a resource conflict, a bad argument, no behaviour) — with {reason}.
+// It fails the step that made the call, whatever the skill declares.
+inline constexpr const char* kSkillFailed = "skill.failed";
+
 struct AgendaCommand {
   enum class Kind { activate, deactivate };
   Kind kind = Kind::activate;
