@@ -14,6 +14,7 @@
 #include "engine/control_server.hpp"
 #include "engine/control_socket.hpp"
 #include "engine/runtime.hpp"
+#include "tools/agenda_ops.hpp"
 #include "tools/cli.hpp"
 
 namespace fovea::cli {
@@ -31,6 +32,8 @@ struct ServeArgs {
   size_t event_queue = control::kDefaultEventQueue;
   int threads = 0;
   bool deterministic = false;
+  std::string skills_dir;              // --skills: skill.* ops (tools/skill_ops.hpp)
+  std::vector<std::string> tasknets;   // --tasknets: agenda.* ops (tools/agenda_ops.hpp)
 };
 
 // SIGINT/SIGTERM are blocked in every thread (the runtime's too: they start later) and taken by
@@ -117,8 +120,10 @@ int serve(const ServeArgs& a, const GlobalOptions& g) {
   ServeSignals signals;  // before any thread starts, so every thread inherits the mask
   std::unique_ptr<control::ControlServer> server;
   std::unique_ptr<control::ControlSocket> socket;
+  std::unique_ptr<ServeSequencer> sequencer;
   try {
     server = std::make_unique<control::ControlServer>(*rt, registry, so);
+    if (!a.skills_dir.empty()) sequencer = std::make_unique<ServeSequencer>(*server, *rt, a.graph, a.skills_dir, a.tasknets);
     socket = std::make_unique<control::ControlSocket>(*server, sock_opt);
     unix_path = socket->listen_unix(a.socket);
     if (!a.tcp.empty()) tcp_bound = socket->listen_tcp(a.tcp);
@@ -136,6 +141,7 @@ int serve(const ServeArgs& a, const GlobalOptions& g) {
     std::cerr << "fovea serve: " << e.what() << "\n";
     return kRuntimeFailure;
   }
+  if (sequencer) sequencer->start();
   std::cout << "fovea serve: listening on unix:" << unix_path.string() << "\n";
   if (!tcp_bound.empty()) std::cout << "fovea serve: listening on tcp:" << tcp_bound << "\n";
   std::cout << std::flush;
@@ -151,6 +157,7 @@ int serve(const ServeArgs& a, const GlobalOptions& g) {
   // Actuators first, whatever happens next (DESIGN §11): then the sources stop and waves drain.
   rt->estop("fovea serve is shutting down");
   socket.reset();  // clients closed, subscriptions ended, socket file and directory removed
+  sequencer.reset();
   rt->stop();
   try {
     rt->wait();
@@ -185,6 +192,10 @@ void add_serve(CLI::App& app, GlobalOptions& g) {
       ->check(CLI::Range(size_t{1}, size_t{1} << 24));
   cmd->add_option("--threads", a->threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 256));
   cmd->add_flag("--deterministic", a->deterministic, "virtual clock, one wave at a time");
+  cmd->add_option("--skills", a->skills_dir, "skill declarations (skills/): skill.* operations on the served graph")
+      ->check(CLI::ExistingDirectory);
+  cmd->add_option("--tasknets", a->tasknets, "task nets (.rap, repeatable; needs --skills): agenda.* operations")
+      ->check(CLI::ExistingFile)->needs("--skills");
   cmd->callback([a, &g] { throw ExitWith{serve(*a, g)}; });
 }
 
