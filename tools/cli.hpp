@@ -64,5 +64,6 @@ void add_ctl(CLI::App& app, GlobalOptions& g);
 void add_sim(CLI::App& app, GlobalOptions& g);
 void add_eval_track(CLI::App& app, GlobalOptions& g);
 void add_plan(CLI::App& app, GlobalOptions& g);
+void add_agenda(CLI::App& app, GlobalOptions& g);
 
 }  // namespace fovea::cli

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   add_eval_recognition(app, g);
   add_eval_track(app, g);
   add_plan(app, g);
+  add_agenda(app, g);
   app.parse_complete_callback([&] { spdlog::set_level(spdlog::level::from_str(g.log_level)); });
   try {
     app.parse(argc, argv);
