@@ -22,7 +22,9 @@ struct EvalArgs {
   std::vector<double> speeds{0, 0.1, 0.2, 0.3};
   int runs = 160;
   uint64_t seed = 1;
+  int first_run = 0;
   std::string markdown;
+  std::string dump;
   bool quiet = false;
 };
 
@@ -35,6 +37,8 @@ int run_eval(const EvalArgs& a, const GlobalOptions& g) {
   opt.speeds = a.speeds;
   opt.runs = a.runs;
   opt.seed = a.seed;
+  opt.first_run = a.first_run;
+  if (!a.dump.empty()) opt.dump = fs::absolute(a.dump);
   const bool tty = isatty(STDERR_FILENO);
   if (!a.quiet)
     opt.progress = [tty](const std::string& line) {
@@ -84,10 +88,18 @@ void add_eval_recognition(CLI::App& app, GlobalOptions& g) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--runs", a->runs, "seeded runs per speed")->capture_default_str()->check(CLI::Range(1, 100000));
   cmd->add_option("--speeds", a->speeds, "driving speeds (m/s)")->delimiter(',')->capture_default_str();
-  cmd->add_option("--seed", a->seed, "base seed of the runs' object layouts")->capture_default_str();
+  cmd->add_option("--seed", a->seed,
+                  "layout family: run r at the i-th speed has seed S*1000003 + i*10007 + r, so different S give "
+                  "disjoint seeds (tune on one, report on another)")->capture_default_str();
+  cmd->add_option("--first-run", a->first_run,
+                  "index of the first run (seeds as above): --first-run 80 --runs 80 is the second half of 160 runs")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000000));
   cmd->add_option("--robot", a->robot, "robot description (default: graphs/robots/b21.json beside the graph's folder)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", a->out, "scratch folder for the runs' files")->capture_default_str();
+  cmd->add_option("--dump", a->dump,
+                  "keep every run's scenario, ground truth per frame and graph output (JSON lines) in this folder");
   cmd->add_option("--markdown", a->markdown, "also write the table as markdown to this file");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress and no table on stderr");
   cmd->callback([a, &g] { throw ExitWith{run_eval(*a, g)}; });

@@ -125,6 +125,26 @@ bool matches(const sim::ObjectInView& truth, const json& o, double grow) {
          y <= truth.box[1] + truth.box[3] + grow;
 }
 
+// For tuning: the run's scenario, its ground truth per frame and every JSON-lines file the graph
+// wrote (objects, and whatever else a tracing graph logs), named after the scenario.
+void dump_run(const RecognitionOptions& opt, const json& scenario, const std::map<int64_t, Seen>& truth) {
+  fs::create_directories(opt.dump);
+  const std::string stem = (opt.dump / scenario["name"].get<std::string>()).string();
+  std::ofstream(stem + ".scenario.json") << scenario.dump() << "\n";
+  std::ofstream t(stem + ".truth.jsonl");
+  for (const auto& [seq, s] : truth) {
+    json objects = json::array();
+    for (const auto& o : s.objects)
+      objects.push_back({{"index", o.index}, {"type", o.type}, {"color", o.color},
+                         {"box", {o.box[0], o.box[1], o.box[2], o.box[3]}}, {"visible", o.visible},
+                         {"sampled", o.sampled}, {"distance", o.distance}});
+    t << json{{"seq", seq}, {"objects", objects}}.dump() << "\n";
+  }
+  for (const auto& e : fs::directory_iterator(opt.scratch))
+    if (e.path().extension() == ".jsonl")
+      fs::copy_file(e.path(), stem + "." + e.path().filename().string(), fs::copy_options::overwrite_existing);
+}
+
 }  // namespace
 
 std::vector<SpeedResult> run_recognition(const Registry& registry, const RecognitionOptions& opt) {
@@ -138,7 +158,7 @@ std::vector<SpeedResult> run_recognition(const Registry& registry, const Recogni
     res.speed = opt.speeds[si];
     double wall = 0;
     for (int run = 0; run < opt.runs; ++run) {
-      const uint64_t seed = opt.seed * 1000003ull + si * 10007ull + static_cast<uint64_t>(run);
+      const uint64_t seed = opt.seed * 1000003ull + si * 10007ull + static_cast<uint64_t>(opt.first_run + run);
       const json scenario = recognition_scenario(res.speed, seed, robot.string());
       auto sr = sim::load_scenario_text(scenario.dump(), scenario["name"].get<std::string>() + ".json", opt.scratch);
       if (!sr.ok()) throw std::runtime_error("scenario " + scenario["name"].get<std::string>() + ": " + format(sr.errors.front()));
@@ -194,6 +214,7 @@ std::vector<SpeedResult> run_recognition(const Registry& registry, const Recogni
           }
         }
       }
+      if (!opt.dump.empty()) dump_run(opt, scenario, truth);
       res.frames += static_cast<int64_t>(truth.size());
       res.in_view += static_cast<int64_t>(in_view.size());
       res.recognised += static_cast<int64_t>(recognised.size());

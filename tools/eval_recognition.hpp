@@ -56,7 +56,9 @@ struct RecognitionOptions {
   std::filesystem::path robot;   // robot description (absolute); empty: graphs/robots/b21.json beside the graph's folder
   std::vector<double> speeds{0, 0.1, 0.2, 0.3};
   int runs = 160;
-  uint64_t seed = 1;
+  uint64_t seed = 1;              // layout family: run r of speed i has seed·1000003 + i·10007 + r
+  int first_run = 0;              // runs first_run … first_run + runs − 1 (to split one benchmark over processes)
+  std::filesystem::path dump;     // non-empty: keep each run's scenario, ground truth and graph output here
   std::function<void(const std::string&)> progress;  // one line per finished run (may be empty)
 };
 

@@ -45,6 +45,11 @@ void mask_blobs(const NamedMask& m, const BlobLimits& limits, Blobs& out) {
     const int* s = stats.ptr<int>(l);
     const int area = s[cv::CC_STAT_AREA];
     if (area < limits.min_size || (limits.max_size > 0 && area > limits.max_size)) continue;
+    const int e = limits.edge_margin;
+    if (e > 0 && (s[cv::CC_STAT_LEFT] < e || s[cv::CC_STAT_TOP] < e ||
+                  s[cv::CC_STAT_LEFT] + s[cv::CC_STAT_WIDTH] > m.mask.cols - e ||
+                  s[cv::CC_STAT_TOP] + s[cv::CC_STAT_HEIGHT] > m.mask.rows - e))
+      continue;  // cut by the image border: not the object's shape
     Blob b;
     b.bbox = {s[cv::CC_STAT_LEFT], s[cv::CC_STAT_TOP], s[cv::CC_STAT_WIDTH], s[cv::CC_STAT_HEIGHT]};
     b.size = area;
@@ -116,6 +121,9 @@ NodeSpec BlobExtract::spec() {
       .integer("min_size", 20, 1, {}, "smallest blob kept (pixels)", true)
       .integer("max_size", 0, 0, {}, "largest blob kept (pixels); 0 = no limit", true)
       .integer("max_blobs", 0, 0, {}, "keep the largest N blobs over all masks; 0 = all", true)
+      .integer("edge_margin", 0, 0, {},
+               "drop blobs whose bounding box comes within this many pixels of the image edge (cut objects); 0 = keep all",
+               true)
       .choice("connectivity", "8", {"4", "8"}, "pixel neighbourhood of a region")
       .path("robot", "", "robot description for realsize (graphs/robots/b21.json); \"\" = no realsize")
       .choice("camera", "left", {"left", "right"}, "camera of the robot the masks come from");
@@ -125,6 +133,7 @@ void BlobExtract::update(const Params& p) {
   limits_.min_size = p.get<int>("min_size");
   limits_.max_size = p.get<int>("max_size");
   limits_.max_blobs = p.get<int>("max_blobs");
+  limits_.edge_margin = p.get<int>("edge_margin");
 }
 
 void BlobExtract::configure(const Params& p) {

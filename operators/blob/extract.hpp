@@ -7,6 +7,11 @@
 // Params:   min_size     (int ≥ 1, default 20, dynamic)  smallest blob kept (pixels)
 //           max_size     (int ≥ 0, default 0 = no limit, dynamic)  largest blob kept (pixels)
 //           max_blobs    (int ≥ 0, default 0 = all, dynamic)  keep the largest N over all masks
+//           edge_margin  (int ≥ 0, default 0 = keep all, dynamic)  drop blobs whose bounding box
+//                        comes within this many pixels of the mask's edge: an object cut by the
+//                        image border leaves a fragment whose size, realsize and shape are not the
+//                        object's (half a trashcan is a slim cylinder), so a restrictive classifier
+//                        must not see it
 //           connectivity (4|8, default 8)
 //           robot        (path, default "")  robot description (graphs/robots/b21.json): with
 //                        it, frames whose pose has a tilt get `realsize`
@@ -41,6 +46,7 @@ namespace fovea::ops {
 struct BlobLimits {
   int min_size = 1, max_size = 0, max_blobs = 0;  // 0 = no limit
   int connectivity = 8;
+  int edge_margin = 0;  // pixels; a blob whose box comes closer to the mask's edge is dropped
 };
 
 // The features of every blob of `masks`, sorted and limited as above (no realsize).
