@@ -44,10 +44,11 @@ TEST(EvalRecognition, SmokeRunIsDeterministicAndFindsTheObjects) {
     EXPECT_EQ(row.runs, 1);
     EXPECT_EQ(row.frames, 100);  // 10 s at 10 Hz
     EXPECT_GE(row.in_view, 1) << "every run has objects in view";
-    // The pipeline recognises objects at every speed. The paper's and the rates are the
-    // full benchmark's business (tools/dev bench); the colour table and the model base are not
-    // tuned for them yet (docs/object-recognition.md).
+    // The pipeline recognises objects at every speed, and the restrictive classifier names
+    // nothing wrongly (3 and 4 of 5 objects, no false classification, with the tuned colour table
+    // and model base). The rates are the full benchmark's business (tools/dev bench, docs/table-1.md).
     EXPECT_GE(row.recognised, 1) << a.out;
+    EXPECT_EQ(row.false_count, 0) << a.out;
   }
   auto b = test::run_fovea(args, test::Streams::separate);
   ASSERT_EQ(b.exit_code, 0);

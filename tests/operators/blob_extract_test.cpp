@@ -123,6 +123,28 @@ TEST(BlobExtract, SizeFiltersAndMaxBlobsLargestFirst) {
   EXPECT_TRUE(extract({{"red", blank()}, {"none", cv::Mat()}}).empty());
 }
 
+TEST(BlobExtract, EdgeMarginDropsBlobsCutByTheImageBorder) {
+  cv::Mat m = blank();                          // 320 x 240
+  m(cv::Rect(0, 50, 10, 10)).setTo(255);        // touches the left edge
+  m(cv::Rect(100, 230, 10, 10)).setTo(255);     // touches the bottom edge (rows 230..239)
+  m(cv::Rect(308, 100, 10, 10)).setTo(255);     // 2 pixels from the right edge (columns 308..317)
+  m(cv::Rect(150, 100, 12, 12)).setTo(255);     // inside
+  EXPECT_EQ(extract({{"red", m}}).size(), 4u);  // default 0: all kept
+  Blobs b = extract({{"red", m}}, {{"edge_margin", 1}});
+  ASSERT_EQ(b.size(), 2u);
+  EXPECT_EQ(b[0].bbox, (std::array<int, 4>{150, 100, 12, 12}));
+  EXPECT_EQ(b[1].bbox, (std::array<int, 4>{308, 100, 10, 10}));
+  b = extract({{"red", m}}, {{"edge_margin", 2}});
+  ASSERT_EQ(b.size(), 2u);  // 2 pixels away is not within 2 pixels
+  b = extract({{"red", m}}, {{"edge_margin", 3}});
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_EQ(b[0].size, 144);
+  // Cut blobs are dropped before max_blobs picks the largest: they take no place.
+  b = extract({{"red", m}}, {{"edge_margin", 3}, {"max_blobs", 1}});
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_EQ(b[0].size, 144);
+}
+
 TEST(BlobExtract, SizeLimitsChangeWhileActive) {
   NodeHarness h(builtin_registry(), "blob.extract");
   cv::Mat m = blank();
