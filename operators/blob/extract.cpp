@@ -36,7 +36,25 @@ void set_shape(Blob& b, const Moments& m) {
 }
 
 // The blobs of one mask that pass the size filters (at most `max_blobs` plus ties).
-void mask_blobs(const NamedMask& m, const BlobLimits& limits, Blobs& out) {
+// Whether another mask covers the rows under the box [x, y, w, h] across a tenth of its width:
+// something of another colour stands in front of the object's foot.
+bool foot_hidden(const Masks& masks, size_t own, const std::array<int, 4>& box, int rows) {
+  const int x0 = box[0], x1 = box[0] + box[2], y0 = box[1] + box[3];
+  int hit = 0;
+  for (int x = x0; x < x1; ++x) {
+    bool covered = false;
+    for (size_t i = 0; i < masks.size() && !covered; ++i) {
+      const cv::Mat& o = masks[i].mask;
+      if (i == own || o.empty()) continue;
+      for (int y = y0; y < std::min(y0 + rows, o.rows) && !covered; ++y) covered = o.at<uchar>(y, x) != 0;
+    }
+    hit += covered;
+  }
+  return hit > 0 && 10 * hit >= box[2];
+}
+
+void mask_blobs(const Masks& masks, size_t index, const BlobLimits& limits, Blobs& out) {
+  const NamedMask& m = masks[index];
   if (m.mask.empty()) return;
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(m.mask, labels, stats, centroids, limits.connectivity, CV_32S);
@@ -50,6 +68,10 @@ void mask_blobs(const NamedMask& m, const BlobLimits& limits, Blobs& out) {
                   s[cv::CC_STAT_LEFT] + s[cv::CC_STAT_WIDTH] > m.mask.cols - e ||
                   s[cv::CC_STAT_TOP] + s[cv::CC_STAT_HEIGHT] > m.mask.rows - e))
       continue;  // cut by the image border: not the object's shape
+    if (limits.foot_rows > 0 &&
+        foot_hidden(masks, index, {s[cv::CC_STAT_LEFT], s[cv::CC_STAT_TOP], s[cv::CC_STAT_WIDTH], s[cv::CC_STAT_HEIGHT]},
+                    limits.foot_rows))
+      continue;  // behind something of another colour: its foot is hidden
     Blob b;
     b.bbox = {s[cv::CC_STAT_LEFT], s[cv::CC_STAT_TOP], s[cv::CC_STAT_WIDTH], s[cv::CC_STAT_HEIGHT]};
     b.size = area;
@@ -96,7 +118,7 @@ Blobs extract_blobs(const Masks& masks, const BlobLimits& limits) {
   Blobs out;
   std::vector<size_t> mask_of;
   for (size_t i = 0; i < masks.size(); ++i) {
-    mask_blobs(masks[i], limits, out);
+    mask_blobs(masks, i, limits, out);
     mask_of.resize(out.size(), i);
   }
   std::vector<size_t> order(out.size());
@@ -121,6 +143,8 @@ NodeSpec BlobExtract::spec() {
       .integer("min_size", 20, 1, {}, "smallest blob kept (pixels)", true)
       .integer("max_size", 0, 0, {}, "largest blob kept (pixels); 0 = no limit", true)
       .integer("max_blobs", 0, 0, {}, "keep the largest N blobs over all masks; 0 = all", true)
+      .integer("foot_rows", 0, 0, {},
+               "drop blobs with another mask's pixels in this many rows under them (a hidden foot); 0 = off", true)
       .integer("edge_margin", 0, 0, {},
                "drop blobs whose bounding box comes within this many pixels of the image edge (cut objects); 0 = keep all",
                true)
@@ -134,6 +158,7 @@ void BlobExtract::update(const Params& p) {
   limits_.max_size = p.get<int>("max_size");
   limits_.max_blobs = p.get<int>("max_blobs");
   limits_.edge_margin = p.get<int>("edge_margin");
+  limits_.foot_rows = p.get<int>("foot_rows");
 }
 
 void BlobExtract::configure(const Params& p) {

@@ -12,6 +12,11 @@
 //                        image border leaves a fragment whose size, realsize and shape are not the
 //                        object's (half a trashcan is a slim cylinder), so a restrictive classifier
 //                        must not see it
+//           foot_rows    (int ≥ 0, default 0 = off, dynamic)  drop blobs with pixels of another
+//                        mask in the `foot_rows` rows under their bounding box across at least a
+//                        tenth of its width: the object stands behind another one that hides its
+//                        foot, so realsize (from the floor point under the foot) and shape are
+//                        not its own (the top of a trashcan behind another is a square block)
 //           connectivity (4|8, default 8)
 //           robot        (path, default "")  robot description (graphs/robots/b21.json): with
 //                        it, frames whose pose has a tilt get `realsize`
@@ -47,6 +52,7 @@ struct BlobLimits {
   int min_size = 1, max_size = 0, max_blobs = 0;  // 0 = no limit
   int connectivity = 8;
   int edge_margin = 0;  // pixels; a blob whose box comes closer to the mask's edge is dropped
+  int foot_rows = 0;    // rows under a blob searched for other masks (a hidden foot); 0 = off
 };
 
 // The features of every blob of `masks`, sorted and limited as above (no realsize).

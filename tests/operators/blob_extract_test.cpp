@@ -145,6 +145,25 @@ TEST(BlobExtract, EdgeMarginDropsBlobsCutByTheImageBorder) {
   EXPECT_EQ(b[0].size, 144);
 }
 
+TEST(BlobExtract, FootRowsDropBlobsStandingBehindAnotherColour) {
+  cv::Mat yellow = blank(), blue = blank();
+  yellow(cv::Rect(100, 40, 40, 30)).setTo(255);  // rows 40..69: the top of something behind
+  blue(cv::Rect(90, 72, 60, 80)).setTo(255);     // from row 72, in front of its foot
+  yellow(cv::Rect(200, 40, 20, 20)).setTo(255);  // free standing: floor under it
+  blue(cv::Rect(195, 75, 30, 10)).setTo(255);    // 15 rows further down: not its foot
+  const Masks masks{{"yellow", yellow}, {"blue", blue}};
+  EXPECT_EQ(extract(masks).size(), 4u);  // default 0: off
+  Blobs b = extract(masks, {{"foot_rows", 4}});
+  ASSERT_EQ(b.size(), 3u);
+  for (const auto& x : b) EXPECT_NE(x.bbox, (std::array<int, 4>{100, 40, 40, 30})) << "the hidden one is dropped";
+  EXPECT_EQ(extract(masks, {{"foot_rows", 2}}).size(), 4u);  // the gap of 2 rows is not reached
+  // A sliver of another colour under less than a tenth of the width does not count.
+  cv::Mat red = blank(), green = blank();
+  red(cv::Rect(100, 40, 40, 30)).setTo(255);
+  green(cv::Rect(100, 70, 3, 5)).setTo(255);
+  EXPECT_EQ(extract({{"red", red}, {"green", green}}, {{"foot_rows", 4}, {"min_size", 1}}).size(), 2u);
+}
+
 TEST(BlobExtract, SizeLimitsChangeWhileActive) {
   NodeHarness h(builtin_registry(), "blob.extract");
   cv::Mat m = blank();
