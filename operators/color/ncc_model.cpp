@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "operators/color/person_models.hpp"
+
 namespace fovea::ops {
 
 void ncc_box_mask(const cv::Mat& bgr, const NccBox& box, cv::Mat& mask) {
@@ -34,7 +36,11 @@ NodeSpec NccModel::spec() {
       .choice("intensity", "off", {"off", "model"}, "model: also bound the intensity to μ_I ∓ intensity_k·σ_I")
       .number("intensity_k", 2, 0.1, 10, "width of the intensity band in σ_I", true)
       .text("name", "person", "name of the output mask")
-      .event("model.built", {"kind", "region", "r", "g", "pixels"}, "a model was built from the startup region");
+      .number("after", 0, 0, 600, "s after the first frame before the first model is built (time to step into the region)")
+      .text("store", "", "keep each model in the person models under this id (\"new\": a fresh person-N)")
+      .text("person", "", "start with the stored model of this person id instead of building one")
+      .event("model.built", {"kind", "region", "r", "g", "pixels", "id"},
+             "a model was built from the startup region (id: where it is stored)");
   return b;
 }
 
@@ -50,6 +56,18 @@ void NccModel::configure(const Params& p) {
   read(p);
   startup_.configure(p);
   built_ = false;
+  first_stamp_.reset();
+  after_ = p.get<double>("after");
+  store_ = p.get<std::string>("store");
+  const auto person = p.get<std::string>("person");
+  if (person.empty()) return;
+  std::optional<json> stored = PersonModels::get(person);
+  if (!stored || !stored->contains("stats") || stored->at("stats").size() != stats_.size())
+    throw ConfigError("person: no colour model of person \"" + person + "\" is stored (startup-person builds one)");
+  for (size_t i = 0; i < stats_.size(); ++i) stats_[i] = stored->at("stats")[i].get<double>();
+  built_ = true;
+  startup_.skip();
+  set_box();
 }
 
 void NccModel::update(const Params& p) {
@@ -118,10 +136,20 @@ void NccModel::process(Context& ctx) {
   if (!in) return;
   if (in->type() != CV_8UC3)
     throw std::runtime_error("color.ncc_model expects a BGR8 image, got type " + std::to_string(in->type()));
-  if (auto region = startup_.due(ctx.packet(kRegion.index), in->size())) {
+  if (!first_stamp_) first_stamp_ = ctx.wave().stamp;
+  const bool waiting = !built_ && ctx.wave().stamp < *first_stamp_ + after_;
+  std::optional<cv::Rect> region;
+  if (!waiting) region = startup_.due(ctx.packet(kRegion.index), in->size());
+  if (region) {
     json model = build(*in, *region);
-    ctx.emit("model.built", {{"kind", "ncc"}, {"region", model["region"]}, {"r", model["r"]}, {"g", model["g"]},
-                             {"pixels", model["pixels"]}});
+    json event = {{"kind", "ncc"}, {"region", model["region"]}, {"r", model["r"]}, {"g", model["g"]},
+                  {"pixels", model["pixels"]}};
+    if (!store_.empty()) {
+      json kept = model;
+      kept["stats"] = stats_;
+      model["id"] = event["id"] = PersonModels::put(store_, std::move(kept));
+    }
+    ctx.emit("model.built", std::move(event));
     ctx.out(kModel, JsonValue{std::move(model)});
   }
   if (!built_) return;

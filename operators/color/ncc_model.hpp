@@ -18,7 +18,15 @@
 //           intensity (off|model, default off)  model: also bound the intensity to μ_I ∓ k_I·σ_I
 //           intensity_k (number 0.1..10, default 2)  k_I
 //           name (string, default "person")  name of the output mask
-// Events:   model.built {kind, region, r, g, pixels}  a model was (re)built
+//           after (s 0..600, default 0)  the first model is built from the first frame at least
+//                  this long after the node's first frame (startup-person: time to step into the
+//                  region after being asked); later rebuilds are at once
+//           store (string, default "")  also keep every model built in the process's person
+//                  models (person_models.hpp) under this id; "new" = a fresh id "person-N"
+//           person (string, default "")  start with the stored model of this person id instead
+//                  of building one (follow-person); a rebuild replaces it as usual. An id that was
+//                  never stored is a configuration error
+// Events:   model.built {kind, region, r, g, pixels, id}  a model was (re)built; id with `store`
 //
 // The model is the rectangle r_l..r_h × g_l..g_h in NCC space, r = R/(R+G+B), g = G/(R+G+B),
 // r_l/h = μ_r ∓ k·σ_r, g_l/h = μ_g ∓ k·σ_g over the startup region. Per frame no pixel is
@@ -29,6 +37,7 @@
 // (1/3, 1/3)); `intensity: model` adds an intensity band that tells dark clothes from white walls.
 
 #include <array>
+#include <optional>
 
 #include "engine/node.hpp"
 #include "operators/color/startup_region.hpp"
@@ -65,7 +74,9 @@ class NccModel final : public Node {
   double k_ = 1, intensity_k_ = 2;
   int min_intensity_ = 10;
   bool use_intensity_ = false;
-  std::string name_;
+  std::string name_, store_;
+  double after_ = 0;
+  std::optional<double> first_stamp_;  // the node's first frame, for `after`
   // Statistics of the last build: mean and σ of r, g and intensity (kept so that k can change).
   std::array<double, 6> stats_{};
   bool built_ = false;

@@ -27,6 +27,8 @@ class StartupRegion {
   // is due. `input` is the optional region input's packet: a new one (an ordinary json array or
   // {"region": [...]}) is due at once. Throws std::runtime_error when the region misses the frame.
   std::optional<cv::Rect> due(const Packet& input, const cv::Size& frame);
+  // No model is due until the region changes or a rebuild is asked for (a stored model is used).
+  void skip() { pending_ = false; }
 
  private:
   json param_;

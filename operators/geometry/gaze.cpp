@@ -15,7 +15,9 @@ NodeSpec GazeController::spec() {
       .number("gain", 1, 0, 2, "fraction of the increment commanded", true)
       .number("deadband", 0.01, 0, 0.5, "smaller increments (rad) are not commanded", true)
       .flag("tilt", true, "false: pan only", true)
-      .text("color", "person", "blob to follow (\"\" = any; the largest)", true);
+      .text("color", "person", "blob to follow (\"\" = any; the largest)", true)
+      .choice("reference", "ptu", {"ptu", "capture"},
+              "ptu: relative increment; capture: absolute target = the frame's capture pan/tilt + increment", true);
   return b;
 }
 
@@ -24,6 +26,7 @@ void GazeController::read(const Params& p) {
   deadband_ = p.get<double>("deadband");
   tilt_ = p.get<bool>("tilt");
   color_ = p.get<std::string>("color");
+  from_capture_ = p.get<std::string>("reference") == "capture";
 }
 
 void GazeController::configure(const Params& p) {
@@ -51,6 +54,12 @@ void GazeController::process(Context& ctx) {
   cmd.mode = PtuCmd::Mode::relative;
   cmd.pan = increment(person->centroid[0], width_, fov_x_);
   cmd.tilt = tilt_ ? increment(person->centroid[1], height_, fov_y_) : 0.0;
+  const Pose& pose = ctx.wave().pose;
+  if (from_capture_ && pose.pan && pose.tilt) {
+    cmd.mode = PtuCmd::Mode::absolute;
+    cmd.pan += *pose.pan;
+    cmd.tilt += *pose.tilt;
+  }
   ctx.out(kCmd, cmd);
 }
 

@@ -11,6 +11,12 @@
 //                  gets 0 (the PTU does not chase pixel noise)
 //           tilt (bool, default true, dynamic)  false: pan only
 //           color (string, default "person")  which blob to follow ("" = any; the largest)
+//           reference (ptu|capture, default ptu, dynamic)  ptu: the paper's relative increment,
+//                  added to wherever the PTU is when the command arrives; capture: an absolute
+//                  target, the frame's capture pan/tilt + gain·α (a frame without a capture
+//                  pose gets the relative command). While the PTU moves, the frames in flight
+//                  each ask for the same increment again and the relative law overshoots; the
+//                  capture reference asks for the same place instead
 // Events:   none
 //
 // The paper's law: field of view γ = 2·arctan(ccd/(2f)) per axis, here γ_x = 2·atan(w/(2·fx))
@@ -37,6 +43,7 @@ class GazeController final : public Node {
 
  private:
   void read(const Params& p);
+  bool from_capture_ = false;
   double width_ = 640, height_ = 480, fov_x_ = 1, fov_y_ = 1;
   double gain_ = 1, deadband_ = 0.01;
   bool tilt_ = true;

@@ -14,7 +14,9 @@ NodeSpec MonoDistance::spec() {
       .choice("camera", "left", {"left", "right"}, "camera whose image the blobs come from")
       .number("shirt_height", 0.35, 0.05, 2, "assumed height of the shirt (m)", true)
       .number("keep_distance", 0, 0, 20, "keep distance set on the goal (m); 0 = motion.control's own", true)
-      .text("color", "person", "blob to use (\"\" = any; the largest)", true);
+      .text("color", "person", "blob to use (\"\" = any; the largest)", true)
+      .integer("stop_after", 0, 0, 1000,
+               "frames in a row without the person after which a stop goal (distance 0) is sent; 0 = never", true);
   return b;
 }
 
@@ -22,11 +24,13 @@ void MonoDistance::update(const Params& p) {
   shirt_height_ = p.get<double>("shirt_height");
   keep_distance_ = p.get<double>("keep_distance");
   color_ = p.get<std::string>("color");
+  stop_after_ = p.get<int>("stop_after");
 }
 
 void MonoDistance::configure(const Params& p) {
   robot_ = load_robot(p);
   camera_ = p.get<std::string>("camera") == "right" ? 1 : 0;
+  missed_ = 0;
   update(p);
 }
 
@@ -34,7 +38,16 @@ void MonoDistance::process(Context& ctx) {
   const Blobs* blobs = ctx.in(kBlobs);
   if (!blobs) return;
   const Blob* b = pick_person(*blobs, color_);
-  if (!b || b->bbox[3] < 1) return;
+  if (!b || b->bbox[3] < 1) {
+    // Lost: stop once, where the robot is (heading 0, distance 0 is inside any keep distance).
+    if (stop_after_ > 0 && ++missed_ == stop_after_ + 1) {
+      Goal stop;
+      if (keep_distance_ > 0) stop.keep_distance = keep_distance_;
+      ctx.out(kGoal, stop);
+    }
+    return;
+  }
+  missed_ = 0;
   const CameraIntrinsics& cam = camera_ == 0 ? robot_.left : robot_.right;
   const double u = b->centroid[0];
   // Pixel centres are integers (OpenCV), so the shirt's edges lie half a pixel outside its rows.

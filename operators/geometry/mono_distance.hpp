@@ -12,6 +12,10 @@
 //           shirt_height (m 0.05..2, default 0.35, dynamic)  assumed height of the shirt (the paper: 350 mm)
 //           keep_distance (m 0..20, default 0, dynamic)  set on the goal (0 = motion.control's own)
 //           color (string, default "person")  which blob ("" = any; the largest)
+//           stop_after (int 0..1000, default 0)  after more than this many frames in a row
+//                  without the person, one goal of distance 0 (motion.control stands still: the
+//                  paper's stop on person lost, track.color_blob's lost_frames); the next fix is a
+//                  new goal. 0 = never (the last goal stands)
 // Events:   none
 //
 // z = f·H/h_px, with h_px the blob's bounding-box height measured between its undistorted top and
@@ -41,6 +45,7 @@ class MonoDistance final : public Node {
   int camera_ = 0;
   double shirt_height_ = 0.35, keep_distance_ = 0;
   std::string color_;
+  int stop_after_ = 0, missed_ = 0;
 };
 
 }  // namespace fovea::ops
