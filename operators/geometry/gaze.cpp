@@ -9,6 +9,7 @@ namespace fovea::ops {
 NodeSpec GazeController::spec() {
   SpecBuilder b("geometry.gaze", "Gaze holding: PTU increment towards the tracked person (paper §4.4).");
   b.input(kBlobs, "blobs", InputMode::trigger, "the tracked person")
+      .input(kPtu, "ptu", InputMode::latest, "reference capture: PTU position when the frame carries no capture pose", true)
       .output(kCmd, "cmd", "relative pan/tilt increment (rad; pan > 0 left, tilt > 0 up)");
   declare_robot(b)
       .choice("camera", "left", {"left", "right"}, "camera whose image the blobs come from")
@@ -55,10 +56,12 @@ void GazeController::process(Context& ctx) {
   cmd.pan = increment(person->centroid[0], width_, fov_x_);
   cmd.tilt = tilt_ ? increment(person->centroid[1], height_, fov_y_) : 0.0;
   const Pose& pose = ctx.wave().pose;
-  if (from_capture_ && pose.pan && pose.tilt) {
+  const PtuState* latest = ctx.in(kPtu);
+  if (from_capture_ && (pose.tilt || latest)) {
+    const auto [pan, tilt] = capture_pan_tilt(ctx, latest);
     cmd.mode = PtuCmd::Mode::absolute;
-    cmd.pan += *pose.pan;
-    cmd.tilt += *pose.tilt;
+    cmd.pan += pan;
+    cmd.tilt = tilt_ ? cmd.tilt + tilt : tilt;
   }
   ctx.out(kCmd, cmd);
 }

@@ -2,6 +2,8 @@
 // geometry.gaze — gaze holding: turns the PTU towards the tracked person (paper §4.4).
 //
 // Inputs:   blobs (blobs, trigger)  the tracked person (track.color_blob)
+//           ptu   (ptu_state, latest, optional)  reference capture: the PTU position when the
+//                 frame carries no capture pose
 // Outputs:  cmd (ptu_cmd)  a relative pan/tilt increment (rad; pan > 0 left, tilt > 0 up,
 //                          REP 103) on every frame with a person; nothing without one
 // Params:   robot (path, required)  robot description: the camera's intrinsics give the field of view
@@ -13,8 +15,8 @@
 //           color (string, default "person")  which blob to follow ("" = any; the largest)
 //           reference (ptu|capture, default ptu, dynamic)  ptu: the paper's relative increment,
 //                  added to wherever the PTU is when the command arrives; capture: an absolute
-//                  target, the frame's capture pan/tilt + gain·α (a frame without a capture
-//                  pose gets the relative command). While the PTU moves, the frames in flight
+//                  target, the frame's capture pan/tilt + gain·α (without a capture pose: the
+//                  latest `ptu` input; without either, the relative command). While the PTU moves, the frames in flight
 //                  each ask for the same increment again and the relative law overshoots; the
 //                  capture reference asks for the same place instead
 // Events:   none
@@ -34,6 +36,7 @@ namespace fovea::ops {
 class GazeController final : public Node {
  public:
   static constexpr In<Blobs> kBlobs{0};
+  static constexpr In<PtuState> kPtu{1};
   static constexpr Out<PtuCmd> kCmd{0};
   static NodeSpec spec();
 

@@ -125,5 +125,40 @@ TEST(MonoDistance, DepthFromTheShirtHeight) {
   EXPECT_NEAR(h.out<JsonValue>("distance")->value["z"].get<double>(), 3.0, 0.03);
 }
 
+// The paper's stop on person lost: after more than stop_after empty frames, one goal of distance 0
+// (motion.control is then within its keep distance and stands); the next fix is a goal again.
+TEST(MonoDistance, StopGoalAfterMoreThanStopAfterFramesWithoutThePerson) {
+  NodeHarness h = node("geometry.mono_distance", {{"stop_after", 2}, {"keep_distance", 1.5}});
+  h.push("blobs", Blobs{shirt_blob(0.35, 2.0)});
+  ASSERT_TRUE(h.step()) << h.error();
+  ASSERT_NE(h.out<Goal>("goal"), nullptr);
+  int stops = 0;
+  for (int frame = 0; frame < 6; ++frame) {
+    h.push("blobs", Blobs{});
+    ASSERT_TRUE(h.step()) << h.error();
+    const Goal* g = h.out<Goal>("goal");
+    if (frame < 2) {
+      EXPECT_EQ(g, nullptr) << frame;  // two misses: the last goal stands
+    }
+    if (!g) continue;
+    ++stops;
+    EXPECT_EQ(frame, 2);  // the third miss
+    EXPECT_EQ(g->distance, 0.0);
+    EXPECT_EQ(g->heading, 0.0);
+    EXPECT_EQ(g->keep_distance, 1.5);
+  }
+  EXPECT_EQ(stops, 1);  // once: motion.control's goal input keeps it
+  h.push("blobs", Blobs{shirt_blob(0.35, 2.0)});
+  ASSERT_TRUE(h.step()) << h.error();
+  ASSERT_NE(h.out<Goal>("goal"), nullptr);
+  EXPECT_GT(h.out<Goal>("goal")->distance, 1.5);
+  h.set_param("stop_after", 0);  // never: the last goal stands however long the person is missed
+  for (int frame = 0; frame < 4; ++frame) {
+    h.push("blobs", Blobs{});
+    ASSERT_TRUE(h.step()) << h.error();
+    EXPECT_EQ(h.out<Goal>("goal"), nullptr);
+  }
+}
+
 }  // namespace
 }  // namespace fovea::testing

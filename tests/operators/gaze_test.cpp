@@ -62,6 +62,34 @@ TEST(Gaze, FollowsTheLargestBlobOfItsColourAndNothingWithout) {
   EXPECT_EQ(step(h, {}), nullptr);
 }
 
+// While the PTU moves, every frame in flight asks for the same increment again: relative commands
+// add up and overshoot, targets from the capture reference name the same place.
+TEST(Gaze, CaptureReferenceCommandsTheSameTargetFromFramesInFlight) {
+  NodeHarness h = gaze({{"reference", "capture"}});
+  const PtuCmd* c = step(h, {blob_at(160, 240)});  // no pose, no PTU state yet: relative
+  ASSERT_NE(c, nullptr);
+  EXPECT_EQ(c->mode, PtuCmd::Mode::relative);
+  const double alpha = (320.0 - 160) / 640 * kFovX;
+  PtuState at;
+  at.pan = 0.2;
+  at.tilt = -0.1;
+  h.push("ptu", at);
+  for (int frame = 0; frame < 3; ++frame) {  // the PTU has not moved yet: the same target each time
+    c = step(h, {blob_at(160, 240)});
+    ASSERT_NE(c, nullptr);
+    EXPECT_EQ(c->mode, PtuCmd::Mode::absolute);
+    EXPECT_NEAR(c->pan, 0.2 + alpha, 1e-12);
+    EXPECT_NEAR(c->tilt, -0.1, 1e-12);  // the person is at mid-height: inside the dead band
+  }
+  h.set_param("tilt", false);
+  c = step(h, {blob_at(160, 0)});
+  EXPECT_NEAR(c->tilt, -0.1, 1e-12);  // pan only: the tilt stays where it was
+  h.set_param("reference", "ptu");
+  c = step(h, {blob_at(160, 240)});
+  EXPECT_EQ(c->mode, PtuCmd::Mode::relative);
+  EXPECT_NEAR(c->pan, alpha, 1e-12);
+}
+
 TEST(Gaze, NeedsARobotDescription) {
   try {
     NodeHarness h(builtin_registry(), "geometry.gaze");

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "operators/color/person_models.hpp"
 #include "person_test_support.hpp"
 
 namespace fovea::testing {
@@ -173,6 +174,59 @@ TEST(NccModel, DefaultRegionIsTheImageCentre) {
   ASSERT_TRUE(h.step()) << h.error();
   EXPECT_EQ(h.out<JsonValue>("model")->value["region"], rect_json({60, 40, 40, 40}));
   EXPECT_GT(fraction_set(mask_of(h), {50, 30, 60, 50}), 0.9);
+}
+
+// startup-person then follow-person: the first node waits `after` seconds, builds the model and
+// stores it under a new person id; a second node (the follower's) starts with that model.
+TEST(NccModel, StoresTheModelUnderAPersonIdAfterTheDelayAndAFollowerStartsWithIt) {
+  ops::PersonModels::clear();
+  const cv::Mat f = shirt_frame();
+  NodeHarness startup = ncc({{"region", rect_json({60, 30, 20, 30})}, {"after", 1.0}, {"store", "new"}, {"k", 2}});
+  for (double t : {10.0, 10.5}) {  // the node's first frame at 10 s: nothing before 11 s
+    startup.clock().set(t);
+    startup.push("image", f);
+    ASSERT_TRUE(startup.step()) << startup.error();
+    EXPECT_EQ(startup.out<JsonValue>("model"), nullptr) << t;
+    EXPECT_EQ(startup.out<Masks>("masks"), nullptr) << t;
+  }
+  startup.clock().set(11.0);
+  startup.push("image", f);
+  ASSERT_TRUE(startup.step()) << startup.error();
+  ASSERT_EQ(startup.events().size(), 1u);
+  EXPECT_EQ(startup.events()[0].name, "model.built");
+  EXPECT_EQ(startup.events()[0].payload["id"], "person-1");
+  ASSERT_NE(startup.out<JsonValue>("model"), nullptr);
+  EXPECT_EQ(startup.out<JsonValue>("model")->value["id"], "person-1");
+  const cv::Mat built = mask_of(startup).clone();
+
+  NodeHarness follower = ncc({{"person", "person-1"}, {"k", 2}});
+  follower.push("image", f);
+  ASSERT_TRUE(follower.step()) << follower.error();
+  EXPECT_TRUE(follower.events().empty());  // no model of its own
+  EXPECT_EQ(follower.out<JsonValue>("model"), nullptr);
+  EXPECT_EQ(cv::countNonZero(mask_of(follower) != built), 0);
+  EXPECT_GT(fraction_set(mask_of(follower), kShirt), 0.9);
+
+  // A named id is kept under that name, and a second "new" one gets the next number.
+  NodeHarness named = ncc({{"region", rect_json({60, 30, 20, 30})}, {"store", "anna"}});
+  named.push("image", f);
+  ASSERT_TRUE(named.step()) << named.error();
+  EXPECT_EQ(named.events().at(0).payload["id"], "anna");
+  EXPECT_TRUE(ops::PersonModels::get("anna").has_value());
+  NodeHarness second = ncc({{"store", "new"}});
+  second.push("image", f);
+  ASSERT_TRUE(second.step()) << second.error();
+  EXPECT_EQ(second.events().at(0).payload["id"], "person-2");
+}
+
+TEST(NccModel, AFollowerOfAPersonWithoutAModelIsAConfigurationError) {
+  ops::PersonModels::clear();
+  try {
+    NodeHarness h = ncc({{"person", "person-9"}});
+    FAIL() << "configured with a person nobody stored";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("person-9"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
