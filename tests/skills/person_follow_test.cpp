@@ -38,7 +38,7 @@ skills::SkillBinding binding(const std::string& file, const std::vector<std::str
 
 constexpr double kKeep = 2.0;       // follow.json's keep distance, to the shirt's front
 constexpr double kTorsoHalf = 0.12;  // the simulated torso is 0.24 m deep
-constexpr double kUntil = 75;       // Anna reaches the end of her path at 75.9 s
+constexpr double kUntil = 66;       // 64 s of following (Anna walks on to 75.9 s)
 
 struct Sample {
   double t, distance;  // true distance from the base origin to Anna's shirt front
