@@ -9,13 +9,16 @@ namespace fovea::ops {
 NodeSpec GazeController::spec() {
   SpecBuilder b("geometry.gaze", "Gaze holding: PTU increment towards the tracked person (paper §4.4).");
   b.input(kBlobs, "blobs", InputMode::trigger, "the tracked person")
+      .input(kPtu, "ptu", InputMode::latest, "reference capture: PTU position when the frame carries no capture pose", true)
       .output(kCmd, "cmd", "relative pan/tilt increment (rad; pan > 0 left, tilt > 0 up)");
   declare_robot(b)
       .choice("camera", "left", {"left", "right"}, "camera whose image the blobs come from")
       .number("gain", 1, 0, 2, "fraction of the increment commanded", true)
       .number("deadband", 0.01, 0, 0.5, "smaller increments (rad) are not commanded", true)
       .flag("tilt", true, "false: pan only", true)
-      .text("color", "person", "blob to follow (\"\" = any; the largest)", true);
+      .text("color", "person", "blob to follow (\"\" = any; the largest)", true)
+      .choice("reference", "ptu", {"ptu", "capture"},
+              "ptu: relative increment; capture: absolute target = the frame's capture pan/tilt + increment", true);
   return b;
 }
 
@@ -24,6 +27,7 @@ void GazeController::read(const Params& p) {
   deadband_ = p.get<double>("deadband");
   tilt_ = p.get<bool>("tilt");
   color_ = p.get<std::string>("color");
+  from_capture_ = p.get<std::string>("reference") == "capture";
 }
 
 void GazeController::configure(const Params& p) {
@@ -51,6 +55,14 @@ void GazeController::process(Context& ctx) {
   cmd.mode = PtuCmd::Mode::relative;
   cmd.pan = increment(person->centroid[0], width_, fov_x_);
   cmd.tilt = tilt_ ? increment(person->centroid[1], height_, fov_y_) : 0.0;
+  const Pose& pose = ctx.wave().pose;
+  const PtuState* latest = ctx.in(kPtu);
+  if (from_capture_ && (pose.tilt || latest)) {
+    const auto [pan, tilt] = capture_pan_tilt(ctx, latest);
+    cmd.mode = PtuCmd::Mode::absolute;
+    cmd.pan += pan;
+    cmd.tilt = tilt_ ? cmd.tilt + tilt : tilt;
+  }
   ctx.out(kCmd, cmd);
 }
 
