@@ -17,20 +17,18 @@ std::vector<std::string> goto_args(std::vector<std::string> extra) {
 }
 
 TEST(AgendaCli, Figure19RunsInTheSimulator) {
-  ProcessResult r = run_fovea(goto_args(
-      {"--entry", "(goto-red-ball 0.5)", "--behaviour",
-       "follow-object=" + source_path("tests/data/sequencer/follow_reach.json")}));
+  ProcessResult r = run_fovea(goto_args({"--entry", "(goto-red-ball 0.5)"}));
   ASSERT_EQ(r.exit_code, 0) << r.out;
   EXPECT_NE(r.out.find("command   activate call=4 (move-to-object-blind obj-1 0.5)"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("\n; (goto-red-ball 0.5) succeeded\n; stopped at 3.800 s\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\n; (goto-red-ball 0.5) succeeded\n; stopped at 4.200 s\n"), std::string::npos) << r.out;
 }
 
 TEST(AgendaCli, AFailedEntryExitsOneWithTheReason) {
-  // The shipped follow behaviour loses the ball before its reach (docs/sequencer.md).
-  ProcessResult r = run_fovea(goto_args({"--entry", "(goto-red-ball 0.5)", "--quiet", "--until", "20"}));
+  // No (object ...) fact for obj-9: goto-object has no applicable method.
+  ProcessResult r = run_fovea(goto_args({"--entry", "(goto-object obj-9)", "--quiet", "--until", "20"}));
   EXPECT_EQ(r.exit_code, 1) << r.out;
   EXPECT_EQ(r.out.find("command"), std::string::npos) << "--quiet prints the summary only";
-  EXPECT_NE(r.out.find("; (goto-red-ball 0.5) failed -- "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("; (goto-object obj-9) failed -- no method's context matches"), std::string::npos) << r.out;
 }
 
 TEST(AgendaCli, BadInputIsNamed) {

@@ -23,8 +23,6 @@ std::unique_ptr<AgendaSession> open_session(const fs::path& extra_raps) {
   o.root = kRoot;
   o.scenario = kRoot / "tests/data/sequencer/goto_object_sim.json";
   o.tasknets = {kRoot / "graphs/tasknets/orders.rap", extra_raps};
-  // follow.json's object.reached range, 0.6 m, is closer than the camera sees a ball on the floor.
-  o.behaviours["follow-object"] = kRoot / "tests/data/sequencer/follow_reach.json";
   Diagnostics errors;
   auto s = AgendaSession::open(o, errors);
   for (const Diagnostic& d : errors) ADD_FAILURE() << format(d);
