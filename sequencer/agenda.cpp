@@ -30,8 +30,10 @@ Agenda::Agenda(const TaskNetLibrary& raps, const SkillCatalog& skills, Knowledge
 int Agenda::add(const SExpr& call) {
   TaskNode node = parse_task_node(call, skills_, raps_);
   if (node.kind != TaskNode::Kind::call || !node.label.empty())
-    throw SyntaxError(call.where, "an agenda entry is a call of a RAP or skill, e.g. (goto-object b1), not " + call.str());
-  if (auto v = unbound_variable(call, {})) throw SyntaxError(call.where, "an agenda entry is ground; " + *v + " is a variable");
+    throw SyntaxError(call.where,
+                      "an agenda entry is a call of a RAP or skill, e.g. (goto-object b1), not " + call.str());
+  if (auto v = unbound_variable(call, {}))
+    throw SyntaxError(call.where, "an agenda entry is ground; " + *v + " is a variable");
   owned_nodes_.push_back(std::make_unique<TaskNode>(std::move(node)));
   const int id = create(0, owned_nodes_.back().get(), std::make_shared<Bindings>());
   Task& t = task(id);
@@ -56,6 +58,7 @@ std::vector<AgendaCommand> Agenda::step(double now, const std::vector<AgendaEven
   pending_input_ = {};
   out_.clear();
   started_this_step_ = 0;
+  planned_this_step_.clear();
   for (const AgendaEvent& e : events) {
     trace_.add({TraceEntry::Kind::event, now_, 0, 0, TaskState::pending, e.str(), ""});
     deliver(e);
@@ -64,7 +67,9 @@ std::vector<AgendaCommand> Agenda::step(double now, const std::vector<AgendaEven
   // Snapshots of the ids: finishing one task may create others, which wait for the next step.
   std::vector<int> ids;
   for (const auto& [id, t] : tasks_)
-    if (t.state == TaskState::running && t.node && t.node->kind == TaskNode::Kind::plan && t.children.empty()) ids.push_back(id);
+    if (t.state == TaskState::running && t.node && t.node->kind == TaskNode::Kind::plan && t.children.empty() &&
+        std::find(planned_this_step_.begin(), planned_this_step_.end(), id) == planned_this_step_.end())
+      ids.push_back(id);
   for (int id : ids) poll_planner(id);
   run_ready();
   ids.clear();
@@ -147,11 +152,14 @@ void Agenda::start(int id) {
   if (t.depth > options_.max_depth || ++started_this_step_ > options_.max_starts_per_step) {
     set_state(t, TaskState::running);
     return finish(id, TaskState::failed,
-                  t.depth > options_.max_depth ? "task nets nested deeper than " + std::to_string(options_.max_depth) + " (a RAP calling itself?)"
-                                               : "more than " + std::to_string(options_.max_starts_per_step) + " tasks started in one step (a RAP calling itself?)");
+                  t.depth > options_.max_depth ? "task nets nested deeper than " + std::to_string(options_.max_depth) +
+                                                     " (a RAP calling itself?)"
+                                               : "more than " + std::to_string(options_.max_starts_per_step) +
+                                                     " tasks started in one step (a RAP calling itself?)");
   }
   if (k == TaskNode::Kind::call) return start_call(id);
-  if (k == TaskNode::Kind::wait_for || k == TaskNode::Kind::plan || k == TaskNode::Kind::tell || k == TaskNode::Kind::retract) {
+  if (k == TaskNode::Kind::wait_for || k == TaskNode::Kind::plan || k == TaskNode::Kind::tell ||
+      k == TaskNode::Kind::retract) {
     t.pattern = substitute(n.pattern, *t.env);
     t.what = (n.label.empty() ? "" : n.label + " ") + "(" + kind_name(k) + " " + t.pattern.str() + ")";
   }
@@ -179,6 +187,7 @@ void Agenda::start(int id) {
       const double limit = n.timeout.value_or(options_.plan_time_limit_s);
       t.deadline = now_ + limit;
       t.ticket = planner_->start(t.pattern, kb_.snapshot(), limit);
+      planned_this_step_.push_back(id);
       return;
     }
     case TaskNode::Kind::tell:
@@ -234,7 +243,8 @@ void Agenda::next_method(int id) {
     if (matches.empty()) continue;
     t.tried.push_back(m);
     t.method_env = std::make_shared<Bindings>(std::move(matches.front()));
-    trace_.add({TraceEntry::Kind::method, now_, id, t.depth, TaskState::running, method.name, bindings_text(*t.method_env)});
+    trace_.add(
+        {TraceEntry::Kind::method, now_, id, t.depth, TaskState::running, method.name, bindings_text(*t.method_env)});
     ready_.push_back(create(id, &method.net, t.method_env));
     return;
   }
@@ -270,7 +280,8 @@ void Agenda::child_done(int parent, int child) {
   const std::string why = c.reason.empty() ? c.what + " " + state_name(c.state) : c.reason;
   if (p.rap) {  // the method's task net ended
     const Method& m = p.rap->methods[p.tried.back()];
-    if (ok && (p.rap->succeed.empty() || kb_.holds(p.rap->succeed, *p.method_env))) return finish(parent, TaskState::succeeded);
+    if (ok && (p.rap->succeed.empty() || kb_.holds(p.rap->succeed, *p.method_env)))
+      return finish(parent, TaskState::succeeded);
     p.failures.push_back(m.name + ": " + (ok ? "succeed test false after the method" : why));
     return next_method(parent);
   }
@@ -280,7 +291,8 @@ void Agenda::child_done(int parent, int child) {
       const bool sequence = p.node->kind == TaskNode::Kind::sequence;
       if (ok != sequence) return finish(parent, ok ? TaskState::succeeded : TaskState::failed, ok ? "" : why);
       if (++p.next == p.node->children.size())
-        return finish(parent, ok ? TaskState::succeeded : TaskState::failed, ok ? "" : "every alternative failed; last: " + why);
+        return finish(parent, ok ? TaskState::succeeded : TaskState::failed,
+                      ok ? "" : "every alternative failed; last: " + why);
       ready_.push_back(create(parent, &p.node->children[p.next], p.env));
       return;
     }
@@ -297,7 +309,8 @@ void Agenda::child_done(int parent, int child) {
       if (q.state != TaskState::running) return;  // a halted loser's report already finished it
       if (!all_children_ended(q)) return;
       if (q.decided) return finish(parent, *q.decided, q.decided_reason);
-      return finish(parent, any_wins ? TaskState::failed : TaskState::succeeded, any_wins ? "every branch failed; last: " + why : "");
+      return finish(parent, any_wins ? TaskState::failed : TaskState::succeeded,
+                    any_wins ? "every branch failed; last: " + why : "");
     }
     case TaskNode::Kind::plan:  // the spliced steps ended
       return finish(parent, c.state, ok ? "" : "plan step failed: " + why);
@@ -348,7 +361,8 @@ void Agenda::deliver(const AgendaEvent& e) {
       if (e.call ? e.call != t.call : (!e.skill.empty() && e.skill != t.skill->name)) continue;
       if (e.name == kSkillFailed) {  // the glue could not activate it: refused, conflict, bad argument
         const json& why = e.payload.contains("reason") ? e.payload["reason"] : e.payload;
-        finish(id, TaskState::failed, "skill " + t.skill->name + " not activated: " + (why.is_string() ? why.get<std::string>() : why.dump()));
+        finish(id, TaskState::failed,
+               "skill " + t.skill->name + " not activated: " + (why.is_string() ? why.get<std::string>() : why.dump()));
         continue;
       }
       const SkillEvent* ev = t.skill->event(e.name);
@@ -365,7 +379,8 @@ void Agenda::deliver(const AgendaEvent& e) {
           else value = SExpr(value->items.front());
         }
         if (!value) {
-          finish(id, TaskState::failed, e.name + " has no usable " + t.skill->result->field + " for " + t.node->result_var);
+          finish(id, TaskState::failed,
+                 e.name + " has no usable " + t.skill->result->field + " for " + t.node->result_var);
           continue;
         }
         (*t.env)[t.node->result_var] = *value;
@@ -379,7 +394,8 @@ void Agenda::deliver(const AgendaEvent& e) {
       SExpr observed = list({symbol(e.name)});
       bool complete = true;
       for (size_t i = 1; i < t.pattern.size() && complete; ++i) {
-        std::optional<SExpr> v = e.payload.contains(fields[i - 1]) ? term_from_json(e.payload[fields[i - 1]]) : std::nullopt;
+        std::optional<SExpr> v =
+            e.payload.contains(fields[i - 1]) ? term_from_json(e.payload[fields[i - 1]]) : std::nullopt;
         if (v) observed.items.push_back(*v);
         complete = v.has_value();
       }
@@ -397,7 +413,8 @@ void Agenda::poll_planner(int id) {
   if (!r) return;
   if (r->status != PlanResult::Status::solved) {
     t.ticket.reset();  // spent
-    return finish(id, TaskState::failed, std::string("planner: ") + status_name(r->status) + (r->reason.empty() ? "" : ": " + r->reason));
+    return finish(id, TaskState::failed,
+                  std::string("planner: ") + status_name(r->status) + (r->reason.empty() ? "" : ": " + r->reason));
   }
   splice_plan(id, *r);
 }
@@ -420,7 +437,8 @@ void Agenda::splice_plan(int id, const PlanResult& r) {
       step.label = "p" + std::to_string(i + 1);
       seq->children.push_back(std::move(step));
     } catch (const SyntaxError& e) {
-      return finish(id, TaskState::failed, "plan step " + std::to_string(i + 1) + " " + r.steps[i].str() + ": " + e.message());
+      return finish(id, TaskState::failed,
+                    "plan step " + std::to_string(i + 1) + " " + r.steps[i].str() + ": " + e.message());
     }
   }
   trace_.add({TraceEntry::Kind::plan, now_, id, t.depth, TaskState::running,

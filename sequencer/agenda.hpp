@@ -130,6 +130,10 @@ class Agenda {
   Trace trace_;
   double now_ = 0;
   int next_id_ = 1, next_call_ = 1, started_this_step_ = 0;
+  // Plan tasks started during this step: polled from the next step on, so whether a result is
+  // seen never depends on how fast the planner thread ran (a deterministic caller waits for the
+  // jobs between two steps, as AgendaSession does).
+  std::vector<int> planned_this_step_;
 };
 
 }  // namespace fovea::seq

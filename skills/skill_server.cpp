@@ -32,16 +32,14 @@ const SkillBinding* SkillServer::find(const std::string& name) const {
 
 namespace {
 
-std::string describe(const Diagnostics& d) {
-  return d.empty() ? std::string("unknown problem") : format(d.front());
-}
+std::string describe(const Diagnostics& d) { return d.empty() ? std::string("unknown problem") : format(d.front()); }
 
 // Adds one skill's behaviour to `into`. A node of the base that the behaviour configures
 // differently (motion control with the skill's goal) is the skill's while it is active; a node
 // two skills configure differently is a conflict. Returns the nodes the skill owns or shares with
 // another skill: their events are the skill's.
-bool merge(GraphSpec& into, std::map<std::string, std::string>& owner, const GraphSpec& part,
-           const std::string& skill, std::vector<std::string>& nodes, std::string& message) {
+bool merge(GraphSpec& into, std::map<std::string, std::string>& owner, const GraphSpec& part, const std::string& skill,
+           std::vector<std::string>& nodes, std::string& message) {
   for (const auto& [id, decl] : part.nodes) {
     auto it = into.nodes.find(id);
     if (it == into.nodes.end()) {
@@ -60,8 +58,8 @@ bool merge(GraphSpec& into, std::map<std::string, std::string>& owner, const Gra
     } else if (same) {
       nodes.push_back(id);
     } else {
-      message = "skill " + skill + ": node \"" + id + "\" is configured differently by the active skill " +
-                current + " (" + it->second.params.dump() + " vs " + decl.params.dump() + "); one owner at a time";
+      message = "skill " + skill + ": node \"" + id + "\" is configured differently by the active skill " + current +
+                " (" + it->second.params.dump() + " vs " + decl.params.dump() + "); one owner at a time";
       return false;
     }
   }
@@ -116,6 +114,11 @@ SkillResult SkillServer::apply(std::vector<Activation> next) {
   }
   result.ok = true;
   std::lock_guard lock(mu_);
+  // An end that on_event recorded while the transaction ran is in active_, not in `next` (a copy
+  // taken before it): keep it, or that skill would never settle.
+  for (auto& a : next)
+    for (const auto& now : active_)
+      if (now.id == a.id && now.ended) a.ended = true;
   active_ = std::move(next);
   return result;
 }
@@ -149,6 +152,7 @@ SkillResult SkillServer::activate(const std::string& skill, const json& args) {
     bad.message = "skill arguments must be an array or an object";
     return bad;
   }
+  std::lock_guard change(change_mu_);
   std::vector<Activation> next;
   {
     std::lock_guard lock(mu_);
@@ -165,6 +169,7 @@ SkillResult SkillServer::activate(const std::string& skill, const json& args) {
 }
 
 SkillResult SkillServer::deactivate(uint64_t activation) {
+  std::lock_guard change(change_mu_);
   std::vector<Activation> next;
   {
     std::lock_guard lock(mu_);
@@ -181,6 +186,7 @@ SkillResult SkillServer::deactivate(uint64_t activation) {
 }
 
 SkillResult SkillServer::settle() {
+  std::lock_guard change(change_mu_);
   std::vector<Activation> next;
   {
     std::lock_guard lock(mu_);
@@ -196,7 +202,10 @@ SkillResult SkillServer::settle() {
   return apply(std::move(next));
 }
 
-SkillResult SkillServer::deactivate_all() { return apply({}); }
+SkillResult SkillServer::deactivate_all() {
+  std::lock_guard change(change_mu_);
+  return apply({});
+}
 
 std::vector<uint64_t> SkillServer::active() const {
   std::lock_guard lock(mu_);
@@ -252,7 +261,8 @@ void SkillServer::on_event(const Event& e) {
     out.epoch = e.epoch;
     out.stamp = s.stamp;
     out.payload = {{"skill", s.skill}, {"activation", s.activation}, {"from", s.node}, {"payload", s.payload}};
-    if (s.end != SkillEvent::End::none) out.payload["end"] = s.end == SkillEvent::End::succeeded ? "succeeded" : "failed";
+    if (s.end != SkillEvent::End::none)
+      out.payload["end"] = s.end == SkillEvent::End::succeeded ? "succeeded" : "failed";
     rt_.bus().publish(out);
   }
 }

@@ -18,15 +18,15 @@
 // deactivate and settle transact, so call them from the owner's thread, never from a node or an
 // event handler. In deterministic mode call them inside Runtime::on_boundary (they commit inline).
 
+#include <condition_variable>
 #include <cstdint>
 #include <filesystem>
 #include <map>
 #include <memory>
-#include <condition_variable>
 #include <mutex>
 #include <stop_token>
-#include <thread>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "engine/events.hpp"
@@ -97,7 +97,7 @@ class SkillServer {
   struct Activation {
     uint64_t id = 0;
     const SkillBinding* binding = nullptr;
-    json args;                     // by placeholder name
+    json args;                       // by placeholder name
     std::vector<std::string> nodes;  // nodes its behaviour brings beyond the base
     bool ended = false;
   };
@@ -109,10 +109,14 @@ class SkillServer {
   Runtime& rt_;
   std::filesystem::path base_;
   std::map<std::string, SkillBinding> bindings_;
-  mutable std::mutex mu_;            // guards active_ (read by on_event) and events_
-  std::vector<Activation> active_;   // in activation order
+  // One change (compose + transaction + new active_) at a time: `fovea serve` calls in from its
+  // control thread and its agenda thread, the settler from its own. Taken before mu_, never
+  // inside it; on_event takes only mu_, so events keep flowing while a transaction runs.
+  std::mutex change_mu_;
+  mutable std::mutex mu_;           // guards active_ (read by on_event) and events_
+  std::vector<Activation> active_;  // in activation order
   std::vector<SkillEvent> events_;
-  uint64_t next_id_ = 1;
+  uint64_t next_id_ = 1;  // under change_mu_
   int subscription_ = 0;
   static constexpr const char* kNode = "skills";  // the node name of announced skill events
   std::mutex settle_mu_;

@@ -1,5 +1,7 @@
 #include "tools/agenda_ops.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <condition_variable>
 #include <cstdint>
@@ -44,7 +46,11 @@ void AgendaService::start() {
     std::mutex m;
     std::condition_variable_any cv;
     while (!stop.stop_requested()) {
-      step();
+      try {
+        step();
+      } catch (const std::exception& e) {  // a failed step must not take the server down
+        spdlog::error("agenda step: {}", e.what());
+      }
       std::unique_lock lock(m);
       cv.wait_for(lock, stop, std::chrono::duration<double>(period_), [] { return false; });
     }
@@ -126,7 +132,10 @@ ServeSequencer::ServeSequencer(control::ControlServer& server, Runtime& runtime,
   catalog_ = seq::SkillCatalog::load_dir(skills_dir, errors);
   if (!errors.empty()) throw std::runtime_error(format(errors.front()));
   skills_ = std::make_unique<skills::SkillServer>(runtime, graph);
-  const std::filesystem::path root = std::filesystem::absolute(skills_dir).parent_path();
+  // The repository is the skills folder's parent ("skills/" and "skills" alike).
+  std::filesystem::path skills_abs = std::filesystem::absolute(skills_dir).lexically_normal();
+  if (!skills_abs.has_filename()) skills_abs = skills_abs.parent_path();
+  const std::filesystem::path root = skills_abs.parent_path();
   for (const auto& [name, decl] : catalog_.all())
     if (!decl.behaviour.empty()) skills_->declare(seq::binding_of(decl, root));
   add_skill_ops(server, *skills_, catalog_);
@@ -145,7 +154,8 @@ ServeSequencer::~ServeSequencer() {
 }
 
 void ServeSequencer::start() {
-  if (agenda_) agenda_->start();
+  if (agenda_) agenda_->start();  // its steps settle ended skills
+  else skills_->start_settler();  // skill.* alone: ended skills still leave the graph
 }
 
 }  // namespace fovea::cli

@@ -45,7 +45,7 @@ bool foot_hidden(const Masks& masks, size_t own, const std::array<int, 4>& box, 
     bool covered = false;
     for (size_t i = 0; i < masks.size() && !covered; ++i) {
       const cv::Mat& o = masks[i].mask;
-      if (i == own || o.empty()) continue;
+      if (i == own || o.empty() || x >= o.cols) continue;  // masks of another size: only where they overlap
       for (int y = y0; y < std::min(y0 + rows, o.rows) && !covered; ++y) covered = o.at<uchar>(y, x) != 0;
     }
     hit += covered;
@@ -69,7 +69,8 @@ void mask_blobs(const Masks& masks, size_t index, const BlobLimits& limits, Blob
                   s[cv::CC_STAT_TOP] + s[cv::CC_STAT_HEIGHT] > m.mask.rows - e))
       continue;  // cut by the image border: not the object's shape
     if (limits.foot_rows > 0 &&
-        foot_hidden(masks, index, {s[cv::CC_STAT_LEFT], s[cv::CC_STAT_TOP], s[cv::CC_STAT_WIDTH], s[cv::CC_STAT_HEIGHT]},
+        foot_hidden(masks, index,
+                    {s[cv::CC_STAT_LEFT], s[cv::CC_STAT_TOP], s[cv::CC_STAT_WIDTH], s[cv::CC_STAT_HEIGHT]},
                     limits.foot_rows))
       continue;  // behind something of another colour: its foot is hidden
     Blob b;
@@ -145,9 +146,10 @@ NodeSpec BlobExtract::spec() {
       .integer("max_blobs", 0, 0, {}, "keep the largest N blobs over all masks; 0 = all", true)
       .integer("foot_rows", 0, 0, {},
                "drop blobs with another mask's pixels in this many rows under them (a hidden foot); 0 = off", true)
-      .integer("edge_margin", 0, 0, {},
-               "drop blobs whose bounding box comes within this many pixels of the image edge (cut objects); 0 = keep all",
-               true)
+      .integer(
+          "edge_margin", 0, 0, {},
+          "drop blobs whose bounding box comes within this many pixels of the image edge (cut objects); 0 = keep all",
+          true)
       .choice("connectivity", "8", {"4", "8"}, "pixel neighbourhood of a region")
       .path("robot", "", "robot description for realsize (graphs/robots/b21.json); \"\" = no realsize")
       .choice("camera", "left", {"left", "right"}, "camera of the robot the masks come from");
@@ -186,7 +188,8 @@ void BlobExtract::process(Context& ctx) {
     if (auto view = camera_view(*robot_, ctx.packet(kMasks.index).meta().pose, camera_)) {
       for (auto& b : blobs) {
         const double u = b.bbox[0] + (b.bbox[2] - 1) / 2.0, v = b.bbox[1] + b.bbox[3] - 1;
-        if (auto floor = floor_point(*view, u, v)) b.realsize = b.size * pixel_area_at(*view, optical_depth(*view, *floor));
+        if (auto floor = floor_point(*view, u, v))
+          b.realsize = b.size * pixel_area_at(*view, optical_depth(*view, *floor));
       }
     }
   }

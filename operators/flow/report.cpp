@@ -20,6 +20,9 @@ void Report::configure(const Params& p) {
   min_count_ = p.get<int64_t>("min_count");
   max_count_ = p.get<int64_t>("max_count");
   if (event_.empty()) throw ConfigError("event: must not be empty");
+  if (max_count_ >= 0 && max_count_ < min_count_)
+    throw ConfigError("max_count: " + std::to_string(max_count_) + " is below min_count " + std::to_string(min_count_) +
+                      ": the report could never fire");
   fired_ = false;
   last_.clear();
 }

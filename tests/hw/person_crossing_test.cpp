@@ -2,13 +2,16 @@
 // tall, farther) walks left to right in the image, the other (B, short, nearer) right to left
 // and passes in front of A. Colour alone (histogram backprojection + mean-shift, §4.1.2) follows
 // whichever shirt fills its window and ends on B; the combined tracker (colour region + contour,
-// fig. 12) keeps A by its outline. The nodes are wired as harnesses, in the order of the graph:
+// fig. 12) keeps A by its outline. The nodes are wired as harnesses (not the shipped
+// graphs/behaviours/track_person_combined.json, which feeds the mask from one mean-shift blob and
+// cannot recover once colour has swapped; here every colour blob feeds it, so the outline decides):
 //   camera → color.ncc_model → blob.extract → track.person_mask ─mask─► track.hausdorff
 //   camera → edge.canny ────────────────────────────────────────edges─┘
 //   build/dev/tests/fovea_hw_tests --gtest_filter='PersonCrossing.*'
 
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
@@ -51,6 +54,14 @@ struct Crossing {
   double a_end = 0, b_end = 0;               // image x of A and B at the last frame
 };
 
+// An output or a person the run needs: a step that failed (already reported) or a missing
+// person throws, which fails the test instead of dereferencing nothing.
+template <class T>
+const T& need(const T* value, const char* what) {
+  if (!value) throw std::runtime_error(std::string("no ") + what);
+  return *value;
+}
+
 Crossing run() {
   const sim::Scenario scenario = scenario_from(crossing());
   auto world = std::make_shared<sim::World>(scenario);
@@ -71,43 +82,51 @@ Crossing run() {
   // Combined: every blob of the shirt colour is where a person may be; the contour tells them apart.
   NodeHarness ncc(reg, "color.ncc_model", {{"region", torso}, {"k", 2}});
   NodeHarness blobs(reg, "blob.extract", {{"min_size", 30}});
-  NodeHarness mask(reg, "track.person_mask", {{"dilate", 6}, {"head_height", 0.6}, {"head_width", 0.7}, {"legs_height", 1.2}});
+  NodeHarness mask(reg, "track.person_mask",
+                   {{"dilate", 6}, {"head_height", 0.6}, {"head_width", 0.7}, {"legs_height", 1.2}});
   NodeHarness canny(reg, "edge.canny", {{"low", 50}, {"high", 150}});
-  NodeHarness contour(reg, "track.hausdorff", {{"region", body}, {"fraction", 0.7}, {"max_distance", 4}, {"delta", 2},
-                                               {"search", 12}, {"predict", true}, {"max_points", 400}});
+  NodeHarness contour(reg, "track.hausdorff",
+                      {{"region", body},
+                       {"fraction", 0.7},
+                       {"max_distance", 4},
+                       {"delta", 2},
+                       {"search", 12},
+                       {"predict", true},
+                       {"max_points", 400}});
   Crossing r;
   for (int i = 0; i < kFrames; ++i) {
     cam.clock().set(kDt * i);
     EXPECT_TRUE(cam.step()) << cam.error();
-    const cv::Mat& frame = *cam.out<cv::Mat>("image");
+    const cv::Mat& frame = need(cam.out<cv::Mat>("image"), "camera image");
     hist.push("image", frame);
     EXPECT_TRUE(hist.step()) << hist.error();
     prob.push("image", frame);
-    prob.push("model", *hist.out<cv::Mat>("model"));
+    prob.push("model", need(hist.out<cv::Mat>("model"), "histogram model"));
     EXPECT_TRUE(prob.step()) << prob.error();
-    colour.push("image", *prob.out<cv::Mat>("image"));
+    colour.push("image", need(prob.out<cv::Mat>("image"), "backprojection"));
     EXPECT_TRUE(colour.step()) << colour.error();
-    const Blobs& c = *colour.out<Blobs>("blobs");
+    const Blobs& c = need(colour.out<Blobs>("blobs"), "colour blobs");
     r.colour_x.push_back(c.empty() ? -1 : c[0].centroid[0]);
 
     ncc.push("image", frame);
     EXPECT_TRUE(ncc.step()) << ncc.error();
-    const Masks& m = *ncc.out<Masks>("masks");
+    const Masks& m = need(ncc.out<Masks>("masks"), "NCC masks");
     blobs.push("masks", m);
     EXPECT_TRUE(blobs.step()) << blobs.error();
-    mask.push("blobs", *blobs.out<Blobs>("blobs"));
+    mask.push("blobs", need(blobs.out<Blobs>("blobs"), "blobs"));
     mask.push("masks", m);
     EXPECT_TRUE(mask.step()) << mask.error();
     canny.push("image", frame);
     EXPECT_TRUE(canny.step()) << canny.error();
-    contour.push("edges", *canny.out<cv::Mat>("edges"));
-    contour.push("mask", *mask.out<cv::Mat>("mask"));
+    contour.push("edges", need(canny.out<cv::Mat>("edges"), "edges"));
+    contour.push("mask", need(mask.out<cv::Mat>("mask"), "person mask"));
     EXPECT_TRUE(contour.step()) << contour.error();
-    const Blobs& k = *contour.out<Blobs>("blobs");
+    const Blobs& k = need(contour.out<Blobs>("blobs"), "contour blobs");
     r.combined_x.push_back(k.empty() ? -1 : k[0].centroid[0]);
   }
   const double t = kDt * (kFrames - 1);
   const auto a = world->person_at(0, t), b = world->person_at(1, t);
+  if (!a || !b) throw std::runtime_error("a person is not in the world at the end");
   r.a_end = pixel(scenario, a->pos.x(), a->pos.y(), 1).x;
   r.b_end = pixel(scenario, b->pos.x(), b->pos.y(), 1).x;
   sim::unregister_world("person-crossing");

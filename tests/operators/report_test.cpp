@@ -52,6 +52,13 @@ TEST(Report, MaxCountZeroReportsTheFirstEmptyList) {  // the reset skill's end
   EXPECT_TRUE(h.events().empty());  // once
 }
 
+TEST(Report, MaxCountBelowMinCountIsAConfigError) {  // it could never fire
+  auto make = [] {
+    NodeHarness h(builtin_registry(), "flow.report", {{"event", "x"}, {"min_count", 2}, {"max_count", 1}});
+  };
+  EXPECT_THROW(make(), ConfigError);
+}
+
 TEST(Report, NonListInputIsIgnored) {
   NodeHarness h(builtin_registry(), "flow.report", {{"event", "x"}});
   h.push("in", JsonValue{json{{"id", "a"}}});
