@@ -50,8 +50,9 @@ void check_resources(const GraphSpec& g, const std::map<std::string, const NodeS
       }
       auto [it, fresh] = holder.emplace(name, id);
       if (!fresh)
-        errors.push_back({n.file, n.pointer, "resource \"" + name + "\" is claimed by nodes " + it->second + " and " + id +
-                                                 "; a device can have one node"});
+        errors.push_back({n.file, n.pointer,
+                          "resource \"" + name + "\" is claimed by nodes " + it->second + " and " + id +
+                              "; a device can have one node"});
     }
   }
 }
@@ -89,7 +90,8 @@ Diagnostics validate_graph(GraphSpec& g, const Registry& registry) {
     auto fs = specs.find(e.from.node), ts = specs.find(e.to.node);
     bool ok = true;
     if (!g.nodes.contains(e.from.node)) {
-      errors.push_back({e.file, e.pointer + "/0", "no node \"" + e.from.node + "\"" + did_you_mean(e.from.node, node_ids)});
+      errors.push_back(
+          {e.file, e.pointer + "/0", "no node \"" + e.from.node + "\"" + did_you_mean(e.from.node, node_ids)});
       ok = false;
     }
     if (!g.nodes.contains(e.to.node)) {
@@ -103,30 +105,33 @@ Diagnostics validate_graph(GraphSpec& g, const Registry& registry) {
     const PortSpec* out = fs->second->output(e.from.port);
     const PortSpec* in = ts->second->input(e.to.port);
     if (!out) {
-      errors.push_back({e.file, e.pointer + "/0", fs->second->type + " has no output \"" + e.from.port + "\"" +
-                                                      did_you_mean(e.from.port, names(fs->second->outputs)) +
-                                                      " (outputs: " + join(names(fs->second->outputs)) + ")"});
+      errors.push_back({e.file, e.pointer + "/0",
+                        fs->second->type + " has no output \"" + e.from.port + "\"" +
+                            did_you_mean(e.from.port, names(fs->second->outputs)) +
+                            " (outputs: " + join(names(fs->second->outputs)) + ")"});
     }
     if (!in) {
-      errors.push_back({e.file, e.pointer + "/1", ts->second->type + " has no input \"" + e.to.port + "\"" +
-                                                      did_you_mean(e.to.port, names(ts->second->inputs)) +
-                                                      " (inputs: " + join(names(ts->second->inputs)) + ")"});
+      errors.push_back({e.file, e.pointer + "/1",
+                        ts->second->type + " has no input \"" + e.to.port + "\"" +
+                            did_you_mean(e.to.port, names(ts->second->inputs)) +
+                            " (inputs: " + join(names(ts->second->inputs)) + ")"});
     }
     if (!out || !in) {
       reject(e, in);
       continue;
     }
     if (!port_types_compatible(out->type, in->type)) {
-      errors.push_back({e.file, e.pointer, "type mismatch: " + e.from.str() + " is " + out->type + " but " +
-                                               e.to.str() + " takes " + in->type});
+      errors.push_back(
+          {e.file, e.pointer,
+           "type mismatch: " + e.from.str() + " is " + out->type + " but " + e.to.str() + " takes " + in->type});
       reject(e, in);
       continue;
     }
     auto [it, fresh] = into.emplace(e.to.str(), &e);
     if (!fresh) {
-      errors.push_back({e.file, e.pointer, "input " + e.to.str() + " already has an edge from " +
-                                               it->second->from.str() + " (" + it->second->pointer +
-                                               "); an input takes one edge"});
+      errors.push_back({e.file, e.pointer,
+                        "input " + e.to.str() + " already has an edge from " + it->second->from.str() + " (" +
+                            it->second->pointer + "); an input takes one edge"});
       continue;
     }
     if (in->mode == InputMode::trigger) {
@@ -148,10 +153,12 @@ Diagnostics validate_graph(GraphSpec& g, const Registry& registry) {
       bool was_rejected = rejected || rejected_inputs.contains(id + "." + p.name);
       if (p.mode == InputMode::trigger) any = any || connected || was_rejected;
       if (!connected && !was_rejected && !p.optional && p.mode == InputMode::trigger)
-        errors.push_back({n.file, n.pointer, "input \"" + p.name + "\" of " + spec->type + " (" + id + ") is not connected"});
+        errors.push_back(
+            {n.file, n.pointer, "input \"" + p.name + "\" of " + spec->type + " (" + id + ") is not connected"});
     }
-    if (!any && !spec->inputs.empty() &&
-        std::none_of(spec->inputs.begin(), spec->inputs.end(), [](const PortSpec& p) { return p.mode == InputMode::trigger && !p.optional; }))
+    if (!any && !spec->inputs.empty() && !spec->standby &&
+        std::none_of(spec->inputs.begin(), spec->inputs.end(),
+                     [](const PortSpec& p) { return p.mode == InputMode::trigger && !p.optional; }))
       errors.push_back({n.file, n.pointer, "node " + id + " has no connected trigger input, so it would never run"});
     if (spec->inputs.empty())
       errors.push_back({n.file, n.pointer, "node " + id + " (" + spec->type + ") is neither a source nor has inputs"});
@@ -178,7 +185,8 @@ Diagnostics validate_graph(GraphSpec& g, const Registry& registry) {
           std::string chain = p;
           for (auto it = path.rbegin(); it != path.rend() && &*it != &*start; ++it) chain += " → " + *it;
           chain += " → " + p;
-          errors.push_back({e->file, e->pointer, "cycle of trigger edges: " + chain + "; make one edge of the loop a latest input"});
+          errors.push_back(
+              {e->file, e->pointer, "cycle of trigger edges: " + chain + "; make one edge of the loop a latest input"});
         }
         cyclic = true;
         continue;
@@ -208,10 +216,12 @@ Diagnostics validate_graph(GraphSpec& g, const Registry& registry) {
       for (const auto* e : in_edges) {
         if (sources[e->from.node] == want) continue;
         const NodeDecl& n = g.nodes.at(id);
-        std::vector<std::string> a(want.begin(), want.end()), b(sources[e->from.node].begin(), sources[e->from.node].end());
-        errors.push_back({n.file, n.pointer, "trigger inputs of " + id + " come from different sources: " +
-                                                 required->to.port + " from " + join(a) + ", " + e->to.port + " from " +
-                                                 join(b) + "; inputs fed by another source must be latest"});
+        std::vector<std::string> a(want.begin(), want.end()),
+            b(sources[e->from.node].begin(), sources[e->from.node].end());
+        errors.push_back({n.file, n.pointer,
+                          "trigger inputs of " + id + " come from different sources: " + required->to.port + " from " +
+                              join(a) + ", " + e->to.port + " from " + join(b) +
+                              "; inputs fed by another source must be latest"});
         break;
       }
     }

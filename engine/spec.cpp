@@ -50,6 +50,7 @@ json NodeSpec::to_json() const {
   j["type"] = type;
   j["doc"] = doc;
   j["source"] = fovea::to_string(source);
+  if (standby) j["standby"] = true;  // may run with no input connected
   auto ports = [](const std::vector<PortSpec>& v, bool in) {
     json a = json::array();
     for (const auto& p : v) {
@@ -70,8 +71,8 @@ json NodeSpec::to_json() const {
   j["outputs"] = ports(outputs, false);
   j["params"] = json::array();
   for (const auto& p : params) {
-    json e = {{"name", p.name}, {"type", fovea::to_string(p.type)}, {"default", p.default_value},
-              {"doc", p.doc}, {"dynamic", p.dynamic}, {"required", p.required()}};
+    json e = {{"name", p.name},       {"type", fovea::to_string(p.type)}, {"default", p.default_value}, {"doc", p.doc},
+              {"dynamic", p.dynamic}, {"required", p.required()}};
     if (p.min) e["min"] = *p.min;
     if (p.max) e["max"] = *p.max;
     if (!p.choices.empty()) e["choices"] = p.choices;
@@ -133,9 +134,10 @@ SpecBuilder& SpecBuilder::number(std::string name, json def, std::optional<doubl
 SpecBuilder& SpecBuilder::text(std::string name, json def, std::string doc, bool dynamic) {
   return param({std::move(name), ParamType::string, std::move(def), {}, {}, {}, std::move(doc), dynamic});
 }
-SpecBuilder& SpecBuilder::choice(std::string name, std::string def, std::vector<std::string> choices,
-                                 std::string doc, bool dynamic) {
-  return param({std::move(name), ParamType::string, std::move(def), {}, {}, std::move(choices), std::move(doc), dynamic});
+SpecBuilder& SpecBuilder::choice(std::string name, std::string def, std::vector<std::string> choices, std::string doc,
+                                 bool dynamic) {
+  return param(
+      {std::move(name), ParamType::string, std::move(def), {}, {}, std::move(choices), std::move(doc), dynamic});
 }
 SpecBuilder& SpecBuilder::path(std::string name, json def, std::string doc) {
   return param({std::move(name), ParamType::path, std::move(def), {}, {}, {}, std::move(doc), false});

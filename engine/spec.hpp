@@ -23,7 +23,7 @@ const char* to_string(ParamType t);
 
 struct PortSpec {
   std::string name;
-  std::string type;   // a PortType name
+  std::string type;  // a PortType name
   InputMode mode = InputMode::trigger;
   std::string doc;
   // An optional input may stay unconnected; the node still runs in a wave where it is empty (it
@@ -41,11 +41,11 @@ struct PortSpec {
 struct ParamSpec {
   std::string name;
   ParamType type = ParamType::string;
-  json default_value;                 // null: required
-  std::optional<double> min, max;     // numbers and integers
-  std::vector<std::string> choices;   // strings: enum
+  json default_value;                // null: required
+  std::optional<double> min, max;    // numbers and integers
+  std::vector<std::string> choices;  // strings: enum
   std::string doc;
-  bool dynamic = false;               // may change while the node is active
+  bool dynamic = false;  // may change while the node is active
   bool required() const { return default_value.is_null(); }
 };
 
@@ -65,12 +65,15 @@ struct NodeSpec {
   // Exclusive resources the node claims (a device, the PTU): two nodes of one graph may not claim
   // the same one. `${name}` expands to the value of parameter `name`, e.g. "serial:${device}".
   std::vector<std::string> resources;
+  // May stand in a graph with no input connected: it also acts between waves, on parameter
+  // updates (hw.speech in the robot's base: it waits for `say`, and hears its `heard` parameter).
+  bool standby = false;
   bool has_deadlines() const;
 
   const PortSpec* input(std::string_view name) const;
   const PortSpec* output(std::string_view name) const;
   const ParamSpec* param(std::string_view name) const;
-  int input_index(std::string_view name) const;   // -1 when absent
+  int input_index(std::string_view name) const;  // -1 when absent
   int output_index(std::string_view name) const;
   json to_json() const;
 };
@@ -101,11 +104,16 @@ class SpecBuilder {
   template <class T>
   SpecBuilder& output(Out<T> h, std::string name, std::string doc) {
     check_index(h.index, spec_.outputs.size(), name);
-    spec_.outputs.push_back({std::move(name), PortTraits<T>::type().name, InputMode::trigger, std::move(doc), false, 0, {}});
+    spec_.outputs.push_back(
+        {std::move(name), PortTraits<T>::type().name, InputMode::trigger, std::move(doc), false, 0, {}});
     return *this;
   }
   SpecBuilder& source(SourceKind k) {
     spec_.source = k;
+    return *this;
+  }
+  SpecBuilder& standby() {
+    spec_.standby = true;
     return *this;
   }
   // The input declared last gets a command deadline and names its safe action.
@@ -116,8 +124,8 @@ class SpecBuilder {
   SpecBuilder& flag(std::string name, bool def, std::string doc, bool dynamic = false);
   SpecBuilder& integer(std::string name, json def, std::optional<double> min, std::optional<double> max,
                        std::string doc, bool dynamic = false);
-  SpecBuilder& number(std::string name, json def, std::optional<double> min, std::optional<double> max,
-                      std::string doc, bool dynamic = false);
+  SpecBuilder& number(std::string name, json def, std::optional<double> min, std::optional<double> max, std::string doc,
+                      bool dynamic = false);
   SpecBuilder& text(std::string name, json def, std::string doc, bool dynamic = false);
   SpecBuilder& choice(std::string name, std::string def, std::vector<std::string> choices, std::string doc,
                       bool dynamic = false);

@@ -7,6 +7,7 @@
 #include "hw/sim/camera_node.hpp"
 #include "hw/speech/speech_node.hpp"
 #include "hw/speech/speech_script.hpp"
+#include "hw/speech/speech_sentence.hpp"
 
 namespace fovea {
 
@@ -18,6 +19,7 @@ void register_hw_nodes(Registry& registry) {
   registry.add<hw::MotionControl>();   // motion.control
   registry.add<hw::Speech>();          // hw.speech
   registry.add<hw::SpeechScript>();    // speech.script
+  registry.add<hw::SpeechSentence>();  // speech.sentence
 }
 
 }  // namespace fovea

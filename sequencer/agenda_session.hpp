@@ -8,7 +8,8 @@
 // Agenda::step(now) with now = the last wave's stamp; the commands it returns are carried out
 // by the bridge at once (each activation one transaction, committed inline between two waves).
 // A `(plan ...)` job is waited for before the next boundary, so planning takes no virtual time
-// and the trace does not depend on the machine's speed.
+// and the trace does not depend on the machine's speed. Spoken orders (`speech.heard`) become
+// agenda entries at the boundary that brings them.
 
 #include <filesystem>
 #include <functional>
@@ -18,7 +19,9 @@
 #include <vector>
 
 #include "engine/diagnostic.hpp"
+#include "engine/graph.hpp"
 #include "sequencer/agenda.hpp"
+#include "sequencer/spoken_orders.hpp"
 
 namespace fovea::seq {
 
@@ -26,9 +29,13 @@ struct SessionOptions {
   std::filesystem::path root;      // the repository: skills/, graphs/behaviours/robot.json
   std::filesystem::path scenario;  // a simulator scenario file
   std::vector<std::filesystem::path> tasknets;
-  std::filesystem::path domain;    // PDDL domain for (plan ...); empty: no planner (a plan step fails)
-  std::string world = "sim";       // the name sim.* nodes find the world under
+  std::filesystem::path domain;  // PDDL domain for (plan ...); empty: no planner (a plan step fails)
+  std::string world = "sim";     // the name sim.* nodes find the world under
   std::string base = "graphs/behaviours/robot.json";
+  // What people say to the robot: a speech.script file ("seconds<TAB>sentence" lines) feeding
+  // the base's hw.speech `heard` input as node "ears"; each sentence is a spoken order
+  // (spoken_orders.hpp). Empty: none. The run then lasts until it has heard every sentence.
+  std::filesystem::path heard;
   // skill → behaviour file replacing its declared one (tests that adjust one parameter)
   std::map<std::string, std::filesystem::path> behaviours;
 };
@@ -44,6 +51,8 @@ class AgendaSession {
   KnowledgeBase& kb();
   const TaskNetLibrary& raps() const;
   double duration() const;  // the scenario's
+  // The spoken orders heard so far (SessionOptions::heard), in order.
+  const std::vector<SpokenOrder>& spoken() const;
 
   // Runs the engine until every agenda entry has ended or the virtual clock reaches `until`
   // (≤ 0: the scenario's duration). `progress` sees every new trace entry as it happens.
@@ -53,6 +62,8 @@ class AgendaSession {
  private:
   struct Impl;
   explicit AgendaSession(std::unique_ptr<Impl> impl);
+  // open() once everything has loaded: the world, the engine, the skill server, the agenda.
+  static std::unique_ptr<AgendaSession> finish_open(std::unique_ptr<Impl> s, const SessionOptions& o, GraphSpec base);
   std::unique_ptr<Impl> impl_;
 };
 

@@ -1,5 +1,7 @@
 #include "sequencer/skill_bridge.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include "sequencer/kb_objects.hpp"
 #include "sequencer/term.hpp"
 
@@ -38,12 +40,12 @@ json skill_argument(const SExpr& arg) {
   return a;
 }
 
-SkillBridge::SkillBridge(Runtime& runtime, skills::SkillServer& server, const SkillCatalog& catalog,
-                         KnowledgeBase* kb, const fs::path& root)
+SkillBridge::SkillBridge(Runtime& runtime, skills::SkillServer& server, const SkillCatalog& catalog, KnowledgeBase* kb,
+                         const fs::path& root)
     : rt_(runtime), server_(server), catalog_(catalog), kb_(kb) {
   for (const auto& [name, decl] : catalog.all())
     if (!decl.behaviour.empty()) server_.declare(binding_of(decl, root));
-  subscription_ = rt_.bus().subscribe({"kb.assert", "kb.retract"}, {}, [this](const Event& e) {
+  subscription_ = rt_.bus().subscribe({"kb.assert", "kb.retract", "speech.heard"}, {}, [this](const Event& e) {
     std::lock_guard lock(mu_);
     kb_events_.push_back(e);
   });
@@ -69,7 +71,10 @@ std::vector<AgendaEvent> SkillBridge::execute(const std::vector<AgendaCommand>& 
     } else {
       auto it = activation_of_.find(c.call);
       if (it == activation_of_.end()) continue;  // it ended (and left the graph) already
-      server_.deactivate(it->second);
+      // A deactivation the server cannot carry out (the transaction failed) leaves the skill
+      // running: say so, the agenda has moved on either way.
+      if (skills::SkillResult r = server_.deactivate(it->second); !r.ok)
+        spdlog::error("deactivate call={} {}: {}", c.call, c.skill, r.message);
       call_of_.erase(it->second);
       activation_of_.erase(it);
     }
@@ -83,19 +88,25 @@ std::vector<AgendaEvent> SkillBridge::take_events() {
     std::lock_guard lock(mu_);
     kb.swap(kb_events_);
   }
-  if (kb_)
-    for (const auto& e : kb) apply_object_event(*kb_, e.name, e.payload);
   std::vector<AgendaEvent> out;
+  for (const auto& e : kb) {
+    if (e.name == "speech.heard") out.push_back({e.name, e.payload, "", 0});  // a spoken order, maybe
+    else if (kb_) apply_object_event(*kb_, e.name, e.payload);
+  }
   for (const auto& e : server_.take_events()) {
     auto it = call_of_.find(e.activation);
-    const int call = it == call_of_.end() ? 0 : it->second;
+    // Not an activation of ours (`fovea serve`'s skill.activate shares the server): the agenda
+    // must not take its events for those of a call of the same skill.
+    if (it == call_of_.end()) continue;
+    if (e.name == "speech.heard" && e.end == skills::SkillEvent::End::none) continue;  // passed on above, once
+    const int call = it->second;
     out.push_back({e.name, e.payload, e.skill, call});
-    if (e.end != skills::SkillEvent::End::none && it != call_of_.end()) {
+    if (e.end != skills::SkillEvent::End::none) {
       activation_of_.erase(call);
       call_of_.erase(it);
     }
   }
-  server_.settle();
+  if (skills::SkillResult r = server_.settle(); !r.ok) spdlog::error("settling the ended skills: {}", r.message);
   return out;
 }
 

@@ -44,8 +44,10 @@ class SkillBridge {
   // agenda fails the step with the reason). An at-once skill without a behaviour (say) has
   // nothing to switch: its command is left to the caller.
   std::vector<AgendaEvent> execute(const std::vector<AgendaCommand>& commands);
-  // The skills' events since the last call, as agenda events (with the call that started them);
-  // database events are told to the knowledge base first.
+  // The skills' events since the last call, as agenda events (with the call that started them;
+  // events of activations the bridge did not make are dropped), after the `speech.heard` events
+  // (call 0: spoken orders, see spoken_orders.hpp); database events are told to the knowledge
+  // base first.
   std::vector<AgendaEvent> take_events();
 
  private:
@@ -56,7 +58,7 @@ class SkillBridge {
   std::map<int, uint64_t> activation_of_;  // agenda call → skill server activation
   std::map<uint64_t, int> call_of_;
   std::mutex mu_;
-  std::vector<Event> kb_events_;
+  std::vector<Event> kb_events_;  // and speech.heard, in arrival order
   int subscription_ = 0;
 };
 

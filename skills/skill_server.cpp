@@ -7,7 +7,19 @@ namespace fovea::skills {
 
 namespace fs = std::filesystem;
 
-SkillServer::SkillServer(Runtime& runtime, fs::path base) : rt_(runtime), base_(std::move(base)) {
+SkillServer::SkillServer(Runtime& runtime, const fs::path& base, const json& base_args) : rt_(runtime) {
+  if (!base.empty()) {
+    LoadOptions load;
+    for (const auto& [k, v] : base_args.items()) load.args[k] = v;
+    LoadResult r = load_graph_file(base, load);
+    if (r.ok()) base_ = std::move(r.graph);
+    else
+      base_error_ = "base behaviour: " + (r.errors.empty() ? std::string("unknown problem") : format(r.errors.front()));
+  }
+  subscription_ = rt_.bus().subscribe({}, {}, [this](const Event& e) { on_event(e); });
+}
+
+SkillServer::SkillServer(Runtime& runtime, GraphSpec base) : rt_(runtime), base_(std::move(base)) {
   subscription_ = rt_.bus().subscribe({}, {}, [this](const Event& e) { on_event(e); });
 }
 
@@ -69,22 +81,26 @@ bool merge(GraphSpec& into, std::map<std::string, std::string>& owner, const Gra
     });
     if (!have) into.edges.push_back(e);
   }
+  // A base node the behaviour wires to is one whose events it hears: `say` feeds the base's
+  // hw.speech and ends on its speech.said. (Nodes another skill owns stay that skill's.)
+  for (const auto& e : part.edges)
+    for (const std::string* id : {&e.from.node, &e.to.node}) {
+      auto o = owner.find(*id);
+      if ((o != owner.end() && !o->second.empty()) || !into.nodes.count(*id)) continue;
+      if (std::find(nodes.begin(), nodes.end(), *id) == nodes.end()) nodes.push_back(*id);
+    }
   return true;
 }
 
 }  // namespace
 
 std::shared_ptr<const GraphSpec> SkillServer::compose(std::vector<Activation>& set, std::string& message) const {
-  auto graph = std::make_shared<GraphSpec>();
-  std::map<std::string, std::string> owner;  // node id → owning skill ("" = the base)
-  if (!base_.empty()) {
-    LoadResult r = load_graph_file(base_);
-    if (!r.ok()) {
-      message = "base behaviour: " + describe(r.errors);
-      return nullptr;
-    }
-    *graph = std::move(r.graph);
+  if (!base_error_.empty()) {
+    message = base_error_;
+    return nullptr;
   }
+  auto graph = std::make_shared<GraphSpec>(base_);
+  std::map<std::string, std::string> owner;  // node id → owning skill ("" = the base)
   for (auto& a : set) {
     LoadOptions load;
     for (const auto& [k, v] : a.args.items()) load.args[k] = v;

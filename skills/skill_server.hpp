@@ -10,7 +10,8 @@
 // same node differently are a conflict, reported before anything changes — the paper's rule that
 // a resource has one owner at a time.
 //
-// Node events of a skill's behaviour become the skill's events by its rules: `object.found` from
+// Node events of a skill's behaviour — its own nodes, and the base nodes it wires to (the base's
+// hw.speech for `say`) — become the skill's events by its rules: `object.found` from
 // the search behaviour's classifier becomes `search.finished` and ends the skill. An ended skill
 // is removed from the desired graph by the next settle(), which the owner calls between waves.
 //
@@ -67,8 +68,13 @@ struct SkillResult {
 
 class SkillServer {
  public:
-  // `base`: the robot's behaviour, part of every desired graph (empty path: none).
-  SkillServer(Runtime& runtime, std::filesystem::path base);
+  // `base`: the robot's behaviour, part of every desired graph (empty path: none), loaded once
+  // here with `base_args` for its placeholders; a base that does not load makes every
+  // activation fail with the reason.
+  SkillServer(Runtime& runtime, const std::filesystem::path& base, const json& base_args = json::object());
+  // A base already loaded: the graph `fovea serve` runs (its --arg values applied), or a session's
+  // base with nodes of its own (the ears of `fovea agenda --heard`).
+  SkillServer(Runtime& runtime, GraphSpec base);
   ~SkillServer();
   SkillServer(const SkillServer&) = delete;
   SkillServer& operator=(const SkillServer&) = delete;
@@ -107,7 +113,8 @@ class SkillServer {
   void on_event(const Event& e);
 
   Runtime& rt_;
-  std::filesystem::path base_;
+  GraphSpec base_;
+  std::string base_error_;  // why the base did not load ("" = it did)
   std::map<std::string, SkillBinding> bindings_;
   // One change (compose + transaction + new active_) at a time: `fovea serve` calls in from its
   // control thread and its agenda thread, the settler from its own. Taken before mu_, never

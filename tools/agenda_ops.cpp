@@ -8,6 +8,7 @@
 
 #include "engine/runtime.hpp"
 #include "sequencer/orders.hpp"
+#include "sequencer/spoken_orders.hpp"
 #include "tools/skill_ops.hpp"
 
 namespace fovea::cli {
@@ -33,6 +34,10 @@ void AgendaService::step_held() {
   std::vector<seq::AgendaEvent> events = std::exchange(refused_, {});
   std::vector<seq::AgendaEvent> from_skills = bridge_.take_events();
   events.insert(events.end(), from_skills.begin(), from_skills.end());
+  for (const seq::SpokenOrder& o : seq::add_spoken_orders(*agenda, events)) {  // listed like agenda.order's
+    if (o.task) entries[o.task] = o.entry;
+    if (o.answer) entries[o.answer] = o.answer_entry;
+  }
   refused_ = bridge_.execute(agenda->step(rt_.clock().now(), events));
 }
 
@@ -66,11 +71,12 @@ json entry_json(const seq::Agenda& a, int id, const std::string& entry) {
 }
 
 int task_arg(const Args& a, const AgendaService& s) {
-  if (!a.has("task")) throw ControlError(Code::bad_request, "\"task\" is required: the number agenda.order returned", "/args/task");
+  if (!a.has("task"))
+    throw ControlError(Code::bad_request, "\"task\" is required: the number agenda.order returned", "/args/task");
   const int id = static_cast<int>(a.integer("task", 0, 1, INT32_MAX));
   if (!s.entries.count(id))
-    throw ControlError(Code::not_found, "task " + std::to_string(id) + " is not an agenda entry (agenda.list lists them)",
-                       "/args/task");
+    throw ControlError(Code::not_found,
+                       "task " + std::to_string(id) + " is not an agenda entry (agenda.list lists them)", "/args/task");
   return id;
 }
 
@@ -80,7 +86,9 @@ void add_agenda_ops(control::ControlServer& server, AgendaService& s) {
   server.add_op("agenda.order", [&s](const Args& a, Session&) {
     a.only({"text", "entry"});
     if (a.has("text") == a.has("entry"))
-      throw ControlError(Code::bad_request, "give \"text\" (an order, e.g. \"follow me\") or \"entry\" (a call, e.g. \"(follow-me)\")", "/args");
+      throw ControlError(Code::bad_request,
+                         "give \"text\" (an order, e.g. \"follow me\") or \"entry\" (a call, e.g. \"(follow-me)\")",
+                         "/args");
     seq::SExpr entry;
     try {
       entry = a.has("text") ? seq::parse_order(a.string("text")).entry : seq::read_one(a.string("entry"), "entry");
@@ -103,6 +111,7 @@ void add_agenda_ops(control::ControlServer& server, AgendaService& s) {
   server.add_op("agenda.list", [&s](const Args& a, Session&) {
     a.only({});
     std::lock_guard lock(s.mu);
+    s.step_held();  // what has happened since (skill events, spoken orders) is in the list
     json out = json::array();
     for (const auto& [id, entry] : s.entries) out.push_back(entry_json(*s.agenda, id, entry));
     return out;
@@ -118,6 +127,7 @@ void add_agenda_ops(control::ControlServer& server, AgendaService& s) {
   server.add_op("agenda.trace", [&s](const Args& a, Session&) {
     a.only({"task"});
     std::lock_guard lock(s.mu);
+    s.step_held();
     json out = json::array();
     const int task = a.has("task") ? task_arg(a, s) : 0;
     for (const seq::TraceEntry& e : s.agenda->trace().entries())
@@ -126,20 +136,22 @@ void add_agenda_ops(control::ControlServer& server, AgendaService& s) {
   });
 }
 
-ServeSequencer::ServeSequencer(control::ControlServer& server, Runtime& runtime, const std::filesystem::path& graph,
+ServeSequencer::ServeSequencer(control::ControlServer& server, Runtime& runtime, GraphSpec graph,
                                const std::filesystem::path& skills_dir, const std::vector<std::string>& tasknets) {
   Diagnostics errors;
   catalog_ = seq::SkillCatalog::load_dir(skills_dir, errors);
   if (!errors.empty()) throw std::runtime_error(format(errors.front()));
-  skills_ = std::make_unique<skills::SkillServer>(runtime, graph);
+  skills_ = std::make_unique<skills::SkillServer>(runtime, std::move(graph));
   // The repository is the skills folder's parent ("skills/" and "skills" alike).
   std::filesystem::path skills_abs = std::filesystem::absolute(skills_dir).lexically_normal();
   if (!skills_abs.has_filename()) skills_abs = skills_abs.parent_path();
   const std::filesystem::path root = skills_abs.parent_path();
-  for (const auto& [name, decl] : catalog_.all())
-    if (!decl.behaviour.empty()) skills_->declare(seq::binding_of(decl, root));
   add_skill_ops(server, *skills_, catalog_);
-  if (tasknets.empty()) return;
+  if (tasknets.empty()) {  // with task nets the agenda's skill bridge declares them
+    for (const auto& [name, decl] : catalog_.all())
+      if (!decl.behaviour.empty()) skills_->declare(seq::binding_of(decl, root));
+    return;
+  }
   try {
     agenda_ = std::make_unique<AgendaService>(runtime, *skills_, catalog_, tasknets, root);
   } catch (const seq::SyntaxError& e) {

@@ -59,7 +59,8 @@ void add_agenda_ops(control::ControlServer& server, AgendaService& agenda);
 class ServeSequencer {
  public:
   // Throws std::runtime_error saying what is wrong (a skill file, a task net at file:line:col).
-  ServeSequencer(control::ControlServer& server, Runtime& runtime, const std::filesystem::path& graph,
+  // `graph`: the served graph as loaded (its --arg values in place), the skill server's base.
+  ServeSequencer(control::ControlServer& server, Runtime& runtime, GraphSpec graph,
                  const std::filesystem::path& skills_dir, const std::vector<std::string>& tasknets);
   ~ServeSequencer();
   void start();  // after the runtime started: the agenda's stepper

@@ -1,6 +1,7 @@
-// `fovea agenda TASKNETS... --scenario SCENARIO [--order "..."]... [--entry "(...)"]...`: the
+// `fovea agenda TASKNETS... --scenario SCENARIO [--order "..."]... [--entry "(...)"]... [--heard SCRIPT]`: the
 // sequencer with the engine and the simulator (sequencer/agenda_session.hpp). The task nets are
-// loaded against the skill declarations in ROOT/skills, the orders become agenda entries, and the
+// loaded against the skill declarations in ROOT/skills, the orders become agenda entries (spoken
+// ones, from --heard, when the robot hears them; one that does not parse is answered aloud), and the
 // robot's base behaviour runs the scenario on the virtual clock until every entry has ended or
 // the time is up. Progress is the agenda's trace, one line per state change, command or event;
 // a summary line per entry follows. Exit 0: every entry succeeded; 1: one did not (or the time
@@ -18,7 +19,7 @@ namespace {
 
 struct AgendaArgs {
   std::vector<std::string> tasknets, orders, entries, behaviours;
-  std::string scenario, domain, root = ".";
+  std::string scenario, domain, heard, root = ".";
   double until = 0;
   bool quiet = false;
 };
@@ -26,13 +27,12 @@ struct AgendaArgs {
 int agenda(const AgendaArgs& a) {
   namespace fs = std::filesystem;
   using namespace fovea::seq;
-  if (a.orders.empty() && a.entries.empty()) {
-    std::cerr << "fovea agenda: nothing to do: give --order \"...\" or --entry \"(rap arg ...)\"\n";
+  if (a.orders.empty() && a.entries.empty() && a.heard.empty()) {
+    std::cerr << "fovea agenda: nothing to do: give --order \"...\", --entry \"(rap arg ...)\" or --heard SCRIPT\n";
     return kUsage;
   }
   if (!fs::is_directory(fs::path(a.root) / "skills")) {
-    std::cerr << "fovea agenda: no skills/ under " << a.root
-              << " (run it from the repository, or give --root DIR)\n";
+    std::cerr << "fovea agenda: no skills/ under " << a.root << " (run it from the repository, or give --root DIR)\n";
     return kUsage;
   }
   std::vector<SExpr> calls;
@@ -40,8 +40,9 @@ int agenda(const AgendaArgs& a) {
     try {
       calls.push_back(parse_order(text).entry);
     } catch (const OrderError& e) {
-      std::cerr << "fovea agenda: --order \"" << text << "\": "
-                << (e.word() ? "word " + std::to_string(e.word()) : std::string("at the end")) << ": " << e.what() << "\n";
+      std::cerr << "fovea agenda: --order \"" << text
+                << "\": " << (e.word() ? "word " + std::to_string(e.word()) : std::string("at the end")) << ": "
+                << e.what() << "\n";
       return kUsage;
     }
   }
@@ -58,6 +59,7 @@ int agenda(const AgendaArgs& a) {
   o.scenario = a.scenario;
   for (const std::string& t : a.tasknets) o.tasknets.emplace_back(t);
   o.domain = a.domain;
+  o.heard = a.heard;
   for (const std::string& b : a.behaviours) {
     const size_t eq = b.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == b.size()) {
@@ -89,6 +91,18 @@ int agenda(const AgendaArgs& a) {
     std::printf("; %s %s%s%s\n", what.c_str(), state_name(s), why.empty() ? "" : " -- ", why.c_str());
     if (s != TaskState::succeeded) code = kRuntimeFailure;
   }
+  for (const SpokenOrder& heard : session->spoken()) {
+    if (!heard.task) {
+      std::printf("; heard \"%s\": not an order -- %s\n", heard.text.c_str(), heard.error.c_str());
+      code = kRuntimeFailure;
+      continue;
+    }
+    const TaskState s = session->agenda().state(heard.task);
+    const std::string& why = session->agenda().reason(heard.task);
+    std::printf("; heard \"%s\": %s %s%s%s\n", heard.text.c_str(), heard.entry.c_str(), state_name(s),
+                why.empty() ? "" : " -- ", why.c_str());
+    if (s != TaskState::succeeded) code = kRuntimeFailure;
+  }
   std::printf("; stopped at %.3f s%s\n", end, session->agenda().idle() ? "" : " (time limit; entries still running)");
   return code;
 }
@@ -98,18 +112,29 @@ int agenda(const AgendaArgs& a) {
 void add_agenda(CLI::App& app, GlobalOptions& /*g*/) {
   auto a = std::make_shared<AgendaArgs>();
   auto* cmd = app.add_subcommand("agenda", "run task nets with the engine and the simulator (docs/sequencer.md)");
-  cmd->add_option("tasknets", a->tasknets, "task-net files (.rap) with define-rap forms")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--scenario", a->scenario, "simulator scenario (graphs/scenarios/*.json)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("tasknets", a->tasknets, "task-net files (.rap) with define-rap forms")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--scenario", a->scenario, "simulator scenario (graphs/scenarios/*.json)")
+      ->required()
+      ->check(CLI::ExistingFile);
   cmd->add_option("--order", a->orders, "a text order, e.g. \"search red balls\" (repeatable)");
   cmd->add_option("--entry", a->entries, "an agenda entry as a call, e.g. \"(goto-object obj-1)\" (repeatable)");
-  cmd->add_option("--domain", a->domain, "PDDL domain for (plan ...) steps (without: a plan step fails)")->check(CLI::ExistingFile);
-  cmd->add_option("--root", a->root, "repository root: skills/ and graphs/behaviours/robot.json")->capture_default_str();
+  cmd->add_option(
+         "--heard", a->heard,
+         "what people say to the robot: \"seconds<TAB>sentence\" lines (speech.script); each is a spoken order")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--domain", a->domain, "PDDL domain for (plan ...) steps (without: a plan step fails)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--root", a->root, "repository root: skills/ and graphs/behaviours/robot.json")
+      ->capture_default_str();
   cmd->add_option("--until", a->until, "stop at this virtual time in seconds (default: the scenario's duration)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--behaviour", a->behaviours, "SKILL=FILE: run SKILL with another behaviour file (repeatable)");
   cmd->add_flag("--quiet", a->quiet, "no trace lines, only the summary");
-  cmd->footer("Prints the agenda's trace as it runs, then one '; ENTRY STATE -- REASON' line per entry.\n"
-              "Exit codes: 0 every entry succeeded, 1 one failed or the time ran out, 2 input error.");
+  cmd->footer(
+      "Prints the agenda's trace as it runs, then one '; ENTRY STATE -- REASON' line per entry.\n"
+      "Exit codes: 0 every entry succeeded, 1 one failed or the time ran out, 2 input error.");
   cmd->callback([a] { throw ExitWith{agenda(*a)}; });
 }
 

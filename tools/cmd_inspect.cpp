@@ -41,7 +41,8 @@ void print_spec_text(const NodeSpec& s, std::ostream& o) {
     if (p.required()) o << ", required";
     else o << " = " << p.default_value.dump();
     if (p.min || p.max)
-      o << ", range [" << (p.min ? std::to_string(*p.min) : "-inf") << ", " << (p.max ? std::to_string(*p.max) : "inf") << "]";
+      o << ", range [" << (p.min ? std::to_string(*p.min) : "-inf") << ", " << (p.max ? std::to_string(*p.max) : "inf")
+        << "]";
     if (!p.choices.empty()) {
       o << ", one of";
       for (const auto& c : p.choices) o << " " << c;
@@ -61,12 +62,14 @@ void print_spec_text(const NodeSpec& s, std::ostream& o) {
 void print_spec_markdown(const NodeSpec& s, std::ostream& o) {
   o << "## `" << s.type << "`\n\n" << s.doc << "\n\n";
   if (s.source != SourceKind::none) o << "A **" << to_string(s.source) << " source**.\n\n";
+  if (s.standby) o << "May stand in a graph with no input connected (it also acts on parameter updates).\n\n";
   auto ports = [&](const char* title, const std::vector<PortSpec>& v, bool in) {
     if (v.empty()) return;
     o << "| " << title << " | type |" << (in ? " mode |" : "") << " |\n|---|---|" << (in ? "---|" : "") << "---|\n";
     for (const auto& p : v)
       o << "| `" << p.name << "` | " << p.type << " |"
-        << (in ? std::string(" ") + to_string(p.mode) + (p.optional ? ", optional" : "") + " |" : "") << " " << p.doc << " |\n";
+        << (in ? std::string(" ") + to_string(p.mode) + (p.optional ? ", optional" : "") + " |" : "") << " " << p.doc
+        << " |\n";
     o << "\n";
   };
   ports("input", s.inputs, true);
@@ -81,8 +84,9 @@ void print_spec_markdown(const NodeSpec& s, std::ostream& o) {
         range = r.str();
       }
       for (size_t i = 0; i < p.choices.size(); ++i) range += (i ? ", " : "") + p.choices[i];
-      o << "| `" << p.name << "` | " << to_string(p.type) << " | " << (p.required() ? "required" : "`" + p.default_value.dump() + "`")
-        << " | " << range << " | " << (p.dynamic ? "yes" : "no") << " | " << p.doc << " |\n";
+      o << "| `" << p.name << "` | " << to_string(p.type) << " | "
+        << (p.required() ? "required" : "`" + p.default_value.dump() + "`") << " | " << range << " | "
+        << (p.dynamic ? "yes" : "no") << " | " << p.doc << " |\n";
     }
     o << "\n";
   }
@@ -134,14 +138,17 @@ std::string to_dot(const GraphSpec& gs, const Registry& registry) {
     bool source = s && s->source != SourceKind::none;
     bool sink = s && s->outputs.empty();
     o << "  " << dot_quote(id) << " [label=" << dot_quote(id + "\n" + n.type)
-      << (source ? ", fillcolor=\"#dff0d8\"" : sink ? ", fillcolor=\"#fcf8e3\"" : "") << "];\n";
+      << (source ? ", fillcolor=\"#dff0d8\""
+          : sink ? ", fillcolor=\"#fcf8e3\""
+                 : "")
+      << "];\n";
   }
   for (const auto& e : gs.edges) {
     const NodeSpec* s = registry.find(gs.nodes.at(e.to.node).type);
     const PortSpec* in = s ? s->input(e.to.port) : nullptr;
     bool latest = in && in->mode == InputMode::latest;
-    o << "  " << dot_quote(e.from.node) << " -> " << dot_quote(e.to.node) << " [label="
-      << dot_quote(e.from.port + " → " + e.to.port) << (latest ? ", style=dashed" : "") << "];\n";
+    o << "  " << dot_quote(e.from.node) << " -> " << dot_quote(e.to.node)
+      << " [label=" << dot_quote(e.from.port + " → " + e.to.port) << (latest ? ", style=dashed" : "") << "];\n";
   }
   o << "}\n";
   return o.str();

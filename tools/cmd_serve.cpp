@@ -32,8 +32,8 @@ struct ServeArgs {
   size_t event_queue = control::kDefaultEventQueue;
   int threads = 0;
   bool deterministic = false;
-  std::string skills_dir;              // --skills: skill.* ops (tools/skill_ops.hpp)
-  std::vector<std::string> tasknets;   // --tasknets: agenda.* ops (tools/agenda_ops.hpp)
+  std::string skills_dir;             // --skills: skill.* ops (tools/skill_ops.hpp)
+  std::vector<std::string> tasknets;  // --tasknets: agenda.* ops (tools/agenda_ops.hpp)
 };
 
 // SIGINT/SIGTERM are blocked in every thread (the runtime's too: they start later) and taken by
@@ -104,6 +104,7 @@ int serve(const ServeArgs& a, const GlobalOptions& g) {
   Registry registry = make_registry(g);
   std::optional<GraphSpec> graph = load_checked(a.graph, registry, a.graph_options);
   if (!graph) return kUsage;
+  const GraphSpec served = *graph;  // with its --arg values: the skill server's base
   RunOptions opt;
   opt.deterministic = a.deterministic;
   opt.threads = a.threads;
@@ -123,7 +124,8 @@ int serve(const ServeArgs& a, const GlobalOptions& g) {
   std::unique_ptr<ServeSequencer> sequencer;
   try {
     server = std::make_unique<control::ControlServer>(*rt, registry, so);
-    if (!a.skills_dir.empty()) sequencer = std::make_unique<ServeSequencer>(*server, *rt, a.graph, a.skills_dir, a.tasknets);
+    if (!a.skills_dir.empty())
+      sequencer = std::make_unique<ServeSequencer>(*server, *rt, served, a.skills_dir, a.tasknets);
     socket = std::make_unique<control::ControlSocket>(*server, sock_opt);
     unix_path = socket->listen_unix(a.socket);
     if (!a.tcp.empty()) tcp_bound = socket->listen_tcp(a.tcp);
@@ -195,7 +197,8 @@ void add_serve(CLI::App& app, GlobalOptions& g) {
   cmd->add_option("--skills", a->skills_dir, "skill declarations (skills/): skill.* operations on the served graph")
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--tasknets", a->tasknets, "task nets (.rap, repeatable; needs --skills): agenda.* operations")
-      ->check(CLI::ExistingFile)->needs("--skills");
+      ->check(CLI::ExistingFile)
+      ->needs("--skills");
   cmd->callback([a, &g] { throw ExitWith{serve(*a, g)}; });
 }
 

@@ -36,7 +36,9 @@ bool ends_with_wav(const std::string& path) {
 }  // namespace
 
 NodeSpec Speech::spec() {
-  return SpecBuilder("hw.speech", "the robot's voice (espeak-ng: WAV files or the sound device) and a stand-in for its ears")
+  return SpecBuilder("hw.speech",
+                     "the robot's voice (espeak-ng: WAV files or the sound device) and a stand-in for its ears")
+      .standby()  // the robot's voice waits in the base for `say`; its ears hear `heard` updates
       .input(kText, "text", InputMode::trigger, "a sentence to say", true)
       .input(kHeard, "heard", InputMode::trigger, "a sentence a person said; each packet becomes speech.heard", true)
       .choice("output", "audio", {"wav", "audio", "none"}, "WAV files, the default sound device, or events only")
@@ -46,7 +48,8 @@ NodeSpec Speech::spec() {
       .integer("pitch", 50, 0, 100, "pitch, 50 = the voice's own", true)
       .path("data", "", "espeak-ng data folder; empty = $ESPEAK_DATA_PATH or the installed espeak-ng-data")
       .integer("queue", 8, 1, 100, "audio: sentences waiting behind the one playing before the oldest is dropped")
-      .text("heard", "", "control stand-in for recognition: each change to a non-empty value publishes speech.heard", true)
+      .text("heard", "", "control stand-in for recognition: each change to a non-empty value publishes speech.heard",
+            true)
       .event("speech.said", {"text", "duration", "output", "file", "played", "reason"},
              "a sentence was said: duration (s); wav: the file; audio: whether it was heard to the end, and why not")
       .event("speech.heard", {"text", "from"}, "a person said this to the robot (from: input or control)")

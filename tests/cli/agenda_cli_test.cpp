@@ -9,9 +9,13 @@ namespace fovea::test {
 namespace {
 
 std::vector<std::string> goto_args(std::vector<std::string> extra) {
-  std::vector<std::string> args{"agenda", source_path("graphs/tasknets/orders.rap"),
-                                source_path("tests/data/sequencer/goto_object_sim.rap"), "--scenario",
-                                source_path("tests/data/sequencer/goto_object_sim.json"), "--root", FOVEA_SOURCE_DIR};
+  std::vector<std::string> args{"agenda",
+                                source_path("graphs/tasknets/orders.rap"),
+                                source_path("tests/data/sequencer/goto_object_sim.rap"),
+                                "--scenario",
+                                source_path("tests/data/sequencer/goto_object_sim.json"),
+                                "--root",
+                                FOVEA_SOURCE_DIR};
   args.insert(args.end(), extra.begin(), extra.end());
   return args;
 }
@@ -31,6 +35,19 @@ TEST(AgendaCli, AFailedEntryExitsOneWithTheReason) {
   EXPECT_NE(r.out.find("; (goto-object obj-9) failed -- no method's context matches"), std::string::npos) << r.out;
 }
 
+TEST(AgendaCli, SpokenOrdersAreHeardAndAnswered) {
+  // tests/data/sequencer/heard_orders.txt: "dance with me" at 0.3 s, "follow me" at 1.5 s.
+  ProcessResult r = run_fovea(
+      goto_args({"--heard", source_path("tests/data/sequencer/heard_orders.txt"), "--until", "3", "--quiet"}));
+  EXPECT_EQ(r.exit_code, 1) << r.out;  // one was no order, and follow-me is still running
+  EXPECT_NE(r.out.find("; heard \"dance with me\": not an order -- word 1 \"dance\": expected"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("; heard \"follow me\": (follow-me) running"), std::string::npos) << r.out;
+  r = run_fovea(goto_args({"--heard", source_path("tests/data/sequencer/goto_object_sim.rap")}));
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("goto_object_sim.rap:"), std::string::npos) << r.out;
+}
+
 TEST(AgendaCli, BadInputIsNamed) {
   ProcessResult r = run_fovea(goto_args({}));
   EXPECT_EQ(r.exit_code, 2);
@@ -42,7 +59,8 @@ TEST(AgendaCli, BadInputIsNamed) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.out.find("no-such-rap"), std::string::npos) << r.out;
   r = run_fovea({"agenda", source_path("tests/fuzz/corpus/fuzz_tasknet/unknown_skill.rap"), "--scenario",
-                 source_path("tests/data/sequencer/goto_object_sim.json"), "--root", FOVEA_SOURCE_DIR, "--entry", "(x)"});
+                 source_path("tests/data/sequencer/goto_object_sim.json"), "--root", FOVEA_SOURCE_DIR, "--entry",
+                 "(x)"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.out.find("unknown_skill.rap:"), std::string::npos) << r.out;
   r = run_fovea({"agenda", "--help"});

@@ -17,6 +17,7 @@
 #include "hw/speech/loudspeaker.hpp"
 #include "hw/speech/speech_node.hpp"
 #include "hw/speech/speech_script.hpp"
+#include "hw/speech/speech_sentence.hpp"
 #include "tests/cli/temp_dir.hpp"
 #include "tests/support/harness.hpp"
 
@@ -32,6 +33,7 @@ const Registry& speech_registry() {
     Registry r;
     r.add<Speech>();
     r.add<SpeechScript>();
+    r.add<hw::SpeechSentence>();
     return r;
   }();
   return registry;
@@ -188,7 +190,8 @@ TEST(Speech, RateChangesTheDuration) {
 TEST(Speech, TwoSentencesTwoFilesTwoEventsInOrder) {
   test::TempDir dir("fovea-speech");
   NodeHarness h(speech_registry(), "hw.speech", wav_params(dir.path(), {{"voice", "en-us"}}));
-  const std::vector<std::string> sentences = {"Hello.", "I found three blue cylinders in stock one and will bring them."};
+  const std::vector<std::string> sentences = {"Hello.",
+                                              "I found three blue cylinders in stock one and will bring them."};
   for (const auto& s : sentences) {
     h.push("text", Text{s});
     ASSERT_TRUE(h.step()) << h.error();
@@ -541,7 +544,8 @@ TEST(SpeechScript, SaysAndHearsOnTheVirtualClock) {
   rt.bus().subscribe({"speech.*"}, {}, [&](const Event& e) { events.push_back(e); });
   rt.run();
   // The third line is due with the second: it comes out one tick later.
-  const std::vector<std::pair<double, std::string>> want = {{0.5, "bring the red ball"}, {1.25, "stop"}, {1.3, "turn around"}};
+  const std::vector<std::pair<double, std::string>> want = {
+      {0.5, "bring the red ball"}, {1.25, "stop"}, {1.3, "turn around"}};
   ASSERT_EQ(events.size(), 2 * want.size());
   for (size_t i = 0; i < want.size(); ++i) {
     const Event& heard = events[2 * i];
@@ -555,6 +559,22 @@ TEST(SpeechScript, SaysAndHearsOnTheVirtualClock) {
     EXPECT_EQ(said.node, "speech");
     EXPECT_TRUE(fs::exists(dir.path() / "said" / ("speech_" + std::to_string(i) + ".wav")));
   }
+}
+
+// speech.sentence (the say skill's behaviour): its sentence once, then the end of its stream.
+TEST(SpeechSentence, SaysItsSentenceOnceThenEnds) {
+  NodeHarness say(speech_registry(), "speech.sentence", {{"text", "Cleaning up."}});
+  ASSERT_TRUE(say.step()) << say.error();
+  const Text* t = say.out<Text>("text");
+  ASSERT_TRUE(t);
+  EXPECT_EQ(t->text, "Cleaning up.");
+  EXPECT_TRUE(say.step());
+  EXPECT_TRUE(say.eos());
+}
+
+TEST(SpeechSentence, BlankTextIsAConfigError) {
+  EXPECT_THROW(NodeHarness(speech_registry(), "speech.sentence", {{"text", " \t"}}), ConfigError);
+  EXPECT_THROW(NodeHarness(speech_registry(), "speech.sentence", json::object()), std::invalid_argument);  // missing
 }
 
 }  // namespace

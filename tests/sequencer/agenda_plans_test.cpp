@@ -27,7 +27,9 @@ class Figure19 : public ::testing::Test {
 
 TEST_F(Figure19, GotoObjectRunsWithScriptedSkillEvents) {
   std::string commands;
-  auto tick = [&](double now, std::vector<AgendaEvent> events) { commands += test::commands_text(agenda.step(now, events)); };
+  auto tick = [&](double now, std::vector<AgendaEvent> events) {
+    commands += test::commands_text(agenda.step(now, events));
+  };
   tick(0.0, {});
   tick(0.5, {ev("object.found", {{"id", "b1"}})});  // not an event of follow-object: ignored
   tick(4.2, {ev("object.reached", {{"id", "b1"}})});
@@ -57,8 +59,7 @@ class BoxFromStack : public ::testing::Test {
  protected:
   BoxFromStack() {
     lib.load_text(test::kBoxesRap, "boxes.rap", test::repository_skills());
-    for (const char* f : test::kStackFacts)
-      kb.tell(read_one(f));
+    for (const char* f : test::kStackFacts) kb.tell(read_one(f));
   }
   TaskNetLibrary lib;
   KnowledgeBase kb;
@@ -89,6 +90,7 @@ TEST_F(BoxFromStack, PlanIsSplicedAndExecuted) {
   tick({});  // solved: spliced, first step activated
   for (const char* action : {"unstack", "put-down", "unstack", "put-down", "pick-up"})
     tick({ev("grasp.done", {{"action", action}})});
+  tick({ev("speech.said", {{"text", "I have the box"}})});  // the closing (say ...)
   EXPECT_EQ(agenda.state(id), TaskState::succeeded) << agenda.trace().str();
   EXPECT_EQ(commands, test::kBoxFromStackCommands);
   EXPECT_EQ(planner.log, (std::vector<std::string>{"start 1 (holding a) limit 5", "result 1 solved"}));
@@ -104,6 +106,7 @@ TEST_F(BoxFromStack, PlanStepsMayCallRaps) {
   agenda.step(0);
   EXPECT_EQ(test::commands_text(agenda.step(1)), "activate call=1 (unstack c b)\n");
   agenda.step(2, {ev("grasp.done", {{"action", "unstack"}})});
+  agenda.step(3, {ev("speech.said", {{"text", "I have the box"}})});
   EXPECT_EQ(agenda.state(id), TaskState::succeeded) << agenda.trace().str();
   EXPECT_TRUE(kb.holds({read_one("(holding c)")}));
   EXPECT_FALSE(kb.holds({read_one("(on c b)")}));

@@ -21,13 +21,16 @@ const pddl::Domain& blocks() {
 }
 
 // The arm Fovea does not have: an activation of pick-up / put-down / stack / unstack applies the
-// PDDL action's effects to the knowledge base and answers grasp.done at the next step.
+// PDDL action's effects to the knowledge base and answers grasp.done at the next step (and a
+// say with speech.said).
 class StandInArm {
  public:
   explicit StandInArm(KnowledgeBase& kb) : kb_(kb) {}
   std::vector<AgendaEvent> answer(const std::vector<AgendaCommand>& commands) {
     std::vector<AgendaEvent> out;
     for (const AgendaCommand& c : commands) {
+      if (c.kind == AgendaCommand::Kind::activate && c.skill == "say")  // the voice, said at once
+        out.push_back({"speech.said", {{"text", c.args.at(0).text}}, c.skill, c.call});
       const int a = c.kind == AgendaCommand::Kind::activate ? blocks().find_action(c.skill) : -1;
       if (a < 0) continue;
       const pddl::ActionSchema& act = blocks().actions[a];
@@ -80,8 +83,8 @@ TEST_F(RealPlanner, BoxFromStackPlanIsSplicedAndExecutedByStandIns) {
 }
 
 TEST_F(RealPlanner, ExportTakesTheDomainsPredicatesAndTypesTheObjects) {
-  kb.tell(read_one("(color a red)"));        // not a domain predicate: left out
-  kb.tell(read_one("(on Box-X c)"));         // spelling is folded for PDDL ...
+  kb.tell(read_one("(color a red)"));  // not a domain predicate: left out
+  kb.tell(read_one("(on Box-X c)"));   // spelling is folded for PDDL ...
   const pddl::Problem p = service.export_problem(read_one("(holding a)"), kb.snapshot());
   std::vector<std::string> objects, init;
   for (const pddl::Object& o : p.objects) objects.push_back(o.name + " - " + blocks().types[o.type].name);

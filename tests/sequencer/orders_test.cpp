@@ -43,16 +43,21 @@ TEST(Orders, MalformedOrdersSayWhatWasExpected) {
   const Malformed cases[] = {
       {"", 0, "the order ends: expected an order: bring ..., search ..., clean up, or follow me"},
       {"fetch the ball", 1, "word 1 \"fetch\": expected an order: bring, search, find, clean up or follow me"},
-      {"bring all blue", 0, "the order ends after \"blue\": expected an object type (ball, cylinder, box, cube, bottle)"},
+      {"bring all blue", 0,
+       "the order ends after \"blue\": expected an object type (ball, cylinder, box, cube, bottle)"},
       {"bring all purple cylinders from stock 1 to stock 2", 3,
-       "word 3 \"purple\": expected a colour (red, green, blue, yellow, orange, white, black) or an object type (ball, cylinder, box, cube, bottle)"},
+       "word 3 \"purple\": expected a colour (red, green, blue, yellow, orange, white, black) or an object type (ball, "
+       "cylinder, box, cube, bottle)"},
       {"bring all blue cylinders to stock 2", 5, "word 5 \"to\": expected \"from\" and the place to take them from"},
-      {"bring all blue cylinders from stock to stock 2", 7, "word 7 \"to\": expected the number of the stock, e.g. stock 1"},
-      {"bring all blue cylinders from kitchen 1 to stock 2", 6, "word 6 \"kitchen\": expected a place (stock, table, shelf)"},
+      {"bring all blue cylinders from stock to stock 2", 7,
+       "word 7 \"to\": expected the number of the stock, e.g. stock 1"},
+      {"bring all blue cylinders from kitchen 1 to stock 2", 6,
+       "word 6 \"kitchen\": expected a place (stock, table, shelf)"},
       {"bring all blue cylinders from stock 1 to stock 2 now", 11, "word 11 \"now\": expected the end of the order"},
       {"bring 0 balls from stock 1 to stock 2", 2, "word 2 \"0\": expected a number of objects from 1 up"},
       {"search", 0,
-       "the order ends after \"search\": expected a colour (red, green, blue, yellow, orange, white, black) or an object type (ball, cylinder, box, cube, bottle)"},
+       "the order ends after \"search\": expected a colour (red, green, blue, yellow, orange, white, black) or an "
+       "object type (ball, cylinder, box, cube, bottle)"},
       {"clean the floor", 2, "word 2 \"the\": expected \"up\" (clean up)"},
       {"follow him", 2, "word 2 \"him\": expected \"me\" (follow me)"},
   };
@@ -79,15 +84,22 @@ TEST(Orders, EntriesCallTheRapsOfTheOrdersFile) {
   lib.load_file(FOVEA_SOURCE_DIR "/graphs/tasknets/orders.rap", test::repository_skills());
   KnowledgeBase kb;
   Agenda agenda(lib, test::repository_skills(), kb);
-  for (const char* s : {"bring all blue cylinders from stock 1 to stock 2", "search red balls", "clean up", "follow me"})
+  for (const char* s :
+       {"bring all blue cylinders from stock 1 to stock 2", "search red balls", "clean up", "follow me"})
     EXPECT_NO_THROW(agenda.add(parse_order(s).entry)) << s;
   EXPECT_EQ(test::commands_text(agenda.step(0)),
             "activate call=1 (goto-place stock-1)\n"
             "activate call=2 (fullsearch ((type ball) (color red)))\n"
             "activate call=3 (say \"Cleaning up.\")\n"
-            "activate call=4 (fullsearch ((type any) (color any)))\n"
-            "activate call=5 (say \"Please stand in front of me.\")\n"
-            "activate call=6 (startup-person)\n");
+            "activate call=4 (say \"Please stand in front of me.\")\n");
+  // A say step ends when the robot has said it (the base's hw.speech: speech.said).
+  EXPECT_EQ(
+      test::commands_text(agenda.step(1, {{"speech.said", {{"text", "Cleaning up."}}, "say", 3},
+                                          {"speech.said", {{"text", "Please stand in front of me."}}, "say", 4}})),
+      "deactivate call=3 say\n"
+      "activate call=5 (fullsearch ((type any) (color any)))\n"
+      "deactivate call=4 say\n"
+      "activate call=6 (startup-person)\n");
 }
 
 }  // namespace

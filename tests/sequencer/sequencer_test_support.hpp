@@ -44,7 +44,8 @@ inline constexpr const char* kBoxFromStackCommands =
     "deactivate call=2 put-down\nactivate call=3 (unstack b a)\n"
     "deactivate call=3 unstack\nactivate call=4 (put-down b)\n"
     "deactivate call=4 put-down\nactivate call=5 (pick-up a)\n"
-    "deactivate call=5 pick-up\nactivate call=6 (say \"I have the box\")\n";
+    "deactivate call=5 pick-up\nactivate call=6 (say \"I have the box\")\n"
+    "deactivate call=6 say\n";
 
 // A skill `name` with `args` arguments, ending with `<name>.done` (payload: value) or
 // `<name>.failed` (payload: reason); its result is the `value` of the done event.
@@ -99,10 +100,12 @@ class ScriptedPlanner : public PlannerService {
 
   PlanTicket start(const SExpr& goal, const KbSnapshot& snapshot, double time_limit_s) override {
     const PlanTicket t = next_++;
-    log.push_back("start " + std::to_string(t) + " " + goal.str() + " limit " + std::to_string(static_cast<int>(time_limit_s)));
+    log.push_back("start " + std::to_string(t) + " " + goal.str() + " limit " +
+                  std::to_string(static_cast<int>(time_limit_s)));
     last_snapshot = snapshot;
     auto it = scripts.find(goal.str());
-    jobs_[t] = it == scripts.end() ? Script{{PlanResult::Status::unsupported, {}, "no script for " + goal.str()}, 0} : it->second;
+    jobs_[t] = it == scripts.end() ? Script{{PlanResult::Status::unsupported, {}, "no script for " + goal.str()}, 0}
+                                   : it->second;
     return t;
   }
   std::optional<PlanResult> poll(PlanTicket t) override {

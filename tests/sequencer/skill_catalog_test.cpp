@@ -29,7 +29,8 @@ TEST(SkillCatalog, RepositoryDeclaresThePapersPrimitives) {
   EXPECT_EQ(person->event("person.lost")->ends, SkillEvent::Ends::none);  // informational: the skill re-acquires
   EXPECT_FALSE(c.find("unstack")->stand_in.empty());
   EXPECT_TRUE(c.find("follow-object")->stand_in.empty());
-  EXPECT_TRUE(c.find("say")->at_once);
+  EXPECT_FALSE(c.find("say")->at_once);  // it ends when the base's hw.speech has said it
+  EXPECT_EQ(c.find("say")->event("speech.said")->ends, SkillEvent::Ends::success);
 }
 
 std::vector<std::string> errors_of(const std::string& text) {
@@ -57,13 +58,17 @@ TEST(SkillCatalog, ErrorsNameFileAndPointer) {
   ASSERT_EQ(e.size(), 1u);
   EXPECT_NE(e[0].find("/command: uses ?y, which is not one of the arguments"), std::string::npos) << e[0];
 
-  e = errors_of("{" + base + R"j(, "events": [{"name": "grab.done", "ends": "success"}], "result": {"event": "grab.done", "field": "ids"}})j");
+  e = errors_of(
+      "{" + base +
+      R"j(, "events": [{"name": "grab.done", "ends": "success"}], "result": {"event": "grab.done", "field": "ids"}})j");
   ASSERT_EQ(e.size(), 1u);
   EXPECT_NE(e[0].find("/result/field"), std::string::npos) << e[0];
 
   e = errors_of("{" + base + R"j(, "events": [{"name": "grab.note"}]})j");
   ASSERT_EQ(e.size(), 1u);
-  EXPECT_NE(e[0].find("/events: an on-event skill needs at least one event with \"ends\": \"success\""), std::string::npos) << e[0];
+  EXPECT_NE(e[0].find("/events: an on-event skill needs at least one event with \"ends\": \"success\""),
+            std::string::npos)
+      << e[0];
 
   e = errors_of(R"j({"format": 1, "name": "grab", "name": "x"})j");
   ASSERT_FALSE(e.empty());

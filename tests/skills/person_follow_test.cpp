@@ -36,9 +36,9 @@ skills::SkillBinding binding(const std::string& file, const std::vector<std::str
   return b;
 }
 
-constexpr double kKeep = 2.0;       // follow.json's keep distance, to the shirt's front
+constexpr double kKeep = 2.0;        // follow.json's keep distance, to the shirt's front
 constexpr double kTorsoHalf = 0.12;  // the simulated torso is 0.24 m deep
-constexpr double kUntil = 66;       // 64 s of following (Anna walks on to 75.9 s)
+constexpr double kUntil = 66;        // 64 s of following (Anna walks on to 75.9 s)
 
 struct Sample {
   double t, distance;  // true distance from the base origin to Anna's shirt front
@@ -59,8 +59,9 @@ TEST(PersonFollow, StartupThenFollowThroughTheCorridorWithAnOcclusion) {
   std::vector<Sample> samples;
   {
     skills::SkillServer server(rt, base);
-    // Test-only placeholders: no sound device in CI, and the 160 x 120 cameras of the scenario.
-    server.declare(binding("startup-person.json", {"speech"}));
+    // A test-only placeholder: the 160 x 120 cameras of the scenario. (The base's hw.speech says
+    // nothing aloud by default: no sound device in CI.)
+    server.declare(binding("startup-person.json", {}));
     server.declare(binding("follow-person.json", {"robot"}));
     const std::string robot = (source() / "tests" / "data" / "robots" / "b21_160.json").string();
     rt.bus().subscribe({"speech.said"}, {}, [&](const Event& e) { said.push_back(e); });
@@ -69,7 +70,7 @@ TEST(PersonFollow, StartupThenFollowThroughTheCorridorWithAnOcclusion) {
     bool following = false;
     rt.on_boundary([&](int64_t waves) {
       if (waves == 1) {
-        auto r = server.activate("startup-person", json{{"speech", "none"}});
+        auto r = server.activate("startup-person", json::object());
         ASSERT_TRUE(r.ok) << r.message;
       }
       if (!person.empty() && !following) {
@@ -98,7 +99,8 @@ TEST(PersonFollow, StartupThenFollowThroughTheCorridorWithAnOcclusion) {
     });
     rt.run();
   }
-  for (const auto& e : world->take_device_events()) ADD_FAILURE() << e.name << " at " << e.at << " s: " << e.payload.dump();
+  for (const auto& e : world->take_device_events())
+    ADD_FAILURE() << e.name << " at " << e.at << " s: " << e.payload.dump();
   sim::unregister_world("sim");
 
   auto find = [&](const std::string& name) -> const SkillEvent* {
@@ -147,9 +149,10 @@ TEST(PersonFollow, StartupThenFollowThroughTheCorridorWithAnOcclusion) {
     ++n;
   }
   ASSERT_GT(n, 0);
-  std::printf("person-follow: model at %.1f s, lost at %.1f s, found at %.1f s; distance error over %.0f s: "
-              "mean %+.1f %%, worst %+.1f %% at %.1f s\n",
-              model->stamp, lost->stamp, found->stamp, samples.back().t - 10, 100 * sum / n, 100 * worst, worst_t);
+  std::printf(
+      "person-follow: model at %.1f s, lost at %.1f s, found at %.1f s; distance error over %.0f s: "
+      "mean %+.1f %%, worst %+.1f %% at %.1f s\n",
+      model->stamp, lost->stamp, found->stamp, samples.back().t - 10, 100 * sum / n, 100 * worst, worst_t);
   EXPECT_LE(std::abs(worst), 0.30) << "at t = " << worst_t << " s";
   RecordProperty("worst_distance_error", std::to_string(worst));
 }

@@ -52,7 +52,9 @@ class SkillServerTest : public ::testing::Test {
   }
 
   SkillBinding search() const {
-    return {"search-object", dir_.path() / "search.json", {"at", "what"},
+    return {"search-object",
+            dir_.path() / "search.json",
+            {"at", "what"},
             {{"object.found", "search.finished", EventRule::Then::succeed}}};
   }
 
@@ -140,6 +142,72 @@ TEST_F(SkillServerTest, ASkillThatConfiguresABaseNodeOwnsItWhileActive) {
   EXPECT_EQ(*rt->param("log", "name"), "tuned");
   ASSERT_TRUE(server.deactivate_all().ok);
   EXPECT_EQ(*rt->param("log", "name"), "base");  // the base's own configuration is back
+}
+
+}  // namespace
+}  // namespace fovea::testing
+
+namespace fovea::testing {
+namespace {
+
+// A behaviour hears the base nodes it wires to (say feeds the base's hw.speech and ends on its
+// speech.said); a behaviour that does not wire to a base node does not get its events.
+TEST(SkillServerBase, ABehaviourHearsTheBaseNodesItWiresTo) {
+  Collector::get().reset();
+  test::TempDir dir{"fovea-skills"};
+  write(dir.path() / "base.json", R"({"fovea": 1, "name": "base", "nodes": {
+      "cam": {"type": "test.counter", "params": {"count": 30}},
+      "bell": {"type": "test.signal", "params": {"event": "bell.rang", "at": 9}}},
+    "edges": [["cam.out", "bell.in"]]})");
+  write(dir.path() / "listen.json", R"({"fovea": 1, "nodes": {
+      "ear": {"type": "test.collect", "params": {"name": "ear"}}},
+    "edges": [["bell.out", "ear.in"]]})");
+  write(dir.path() / "deaf.json", R"({"fovea": 1, "nodes": {
+      "eye": {"type": "test.collect", "params": {"name": "eye"}}},
+    "edges": [["cam.out", "eye.in"]]})");
+  LoadResult r = load_graph_file(dir.path() / "base.json");
+  ASSERT_TRUE(r.ok());
+  r.errors = validate_graph(r.graph, test_registry());
+  ASSERT_TRUE(r.errors.empty()) << format(r.errors.front());
+  Runtime rt(test_registry(), r.graph, RunOptions{.deterministic = true});
+  SkillServer server(rt, std::move(r.graph));  // a base given as loaded
+  server.declare({"listen", dir.path() / "listen.json", {}, {{"bell.rang", "heard", EventRule::Then::succeed}}});
+  server.declare({"deaf", dir.path() / "deaf.json", {}, {{"bell.rang", "heard", EventRule::Then::succeed}}});
+  std::vector<SkillEvent> events;
+  rt.on_boundary([&](int64_t waves) {
+    if (waves == 2) {
+      for (const char* s : {"listen", "deaf"}) {
+        auto a = server.activate(s, json::array());
+        ASSERT_TRUE(a.ok) << a.message;
+      }
+    }
+    for (auto& e : server.take_events()) events.push_back(e);
+    ASSERT_TRUE(server.settle().ok);
+  });
+  rt.run();
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].skill, "listen");
+  EXPECT_EQ(events[0].node, "bell");
+  EXPECT_EQ(events[0].end, SkillEvent::End::succeeded);
+  ASSERT_EQ(server.active().size(), 1u) << "deaf never ends";
+}
+
+TEST(SkillServerBase, ABaseThatDoesNotLoadFailsEveryActivationWithTheReason) {
+  test::TempDir dir{"fovea-skills"};
+  write(dir.path() / "base.json", R"({"fovea": 1, "nodes": {"cam": )");
+  write(dir.path() / "deaf.json",
+        R"({"fovea": 1, "nodes": {"cam": {"type": "test.counter", "params": {"count": 3}}}})");
+  LoadResult r = load_graph_file(dir.path() / "deaf.json");
+  ASSERT_TRUE(r.ok());
+  r.errors = validate_graph(r.graph, test_registry());
+  ASSERT_TRUE(r.errors.empty()) << format(r.errors.front());
+  Runtime rt(test_registry(), r.graph, RunOptions{.deterministic = true});
+  SkillServer server(rt, dir.path() / "base.json");
+  server.declare({"deaf", dir.path() / "deaf.json", {}, {}});
+  auto a = server.activate("deaf", json::array());
+  EXPECT_FALSE(a.ok);
+  EXPECT_NE(a.message.find("base behaviour: "), std::string::npos) << a.message;
+  EXPECT_NE(a.message.find("base.json:1:"), std::string::npos) << a.message;
 }
 
 }  // namespace
