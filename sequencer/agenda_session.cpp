@@ -2,9 +2,7 @@
 #include "sequencer/agenda_session.hpp"
 
 #include <algorithm>
-#include <fstream>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 
 #include "engine/graph.hpp"
@@ -40,11 +38,7 @@ std::optional<size_t> add_ears(GraphSpec& base, const fs::path& script, Diagnost
   }
   std::vector<hw::SpeechScript::Line> lines;
   try {
-    std::ifstream in(script, std::ios::binary);
-    if (!in) throw ConfigError("cannot read " + script.string());
-    std::ostringstream content;
-    content << in.rdbuf();
-    lines = hw::SpeechScript::parse(content.str(), script.string());
+    lines = hw::SpeechScript::load(script.string());
   } catch (const ConfigError& e) {
     errors.push_back({"", "", std::string("spoken orders: ") + e.what()});  // e names the file and line
     return std::nullopt;
@@ -78,7 +72,7 @@ struct AgendaSession::Impl {
   std::unique_ptr<SkillBridge> bridge;
   std::unique_ptr<Agenda> agenda;
   size_t to_hear = 0;               // the ears' sentences: the run goes on until it has heard them all
-  std::vector<SpokenOrder> spoken;  // the time of the ears' last sentence (-1: no ears)
+  std::vector<SpokenOrder> spoken;  // every speech.heard so far, as add_spoken_orders read it
   bool registered = false;
 
   ~Impl() {

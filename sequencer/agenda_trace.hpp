@@ -33,6 +33,10 @@ struct AgendaEvent {
 // It fails the step that made the call, whatever the skill declares.
 inline constexpr const char* kSkillFailed = "skill.failed";
 
+// What the robot's hw.speech heard a person say ({text, from}): the skill bridge passes every one
+// on with call 0, and spoken_orders.hpp reads it as an order.
+inline constexpr const char* kSpeechHeard = "speech.heard";
+
 struct AgendaCommand {
   enum class Kind { activate, deactivate };
   Kind kind = Kind::activate;

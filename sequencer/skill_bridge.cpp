@@ -45,7 +45,7 @@ SkillBridge::SkillBridge(Runtime& runtime, skills::SkillServer& server, const Sk
     : rt_(runtime), server_(server), catalog_(catalog), kb_(kb) {
   for (const auto& [name, decl] : catalog.all())
     if (!decl.behaviour.empty()) server_.declare(binding_of(decl, root));
-  subscription_ = rt_.bus().subscribe({"kb.assert", "kb.retract", "speech.heard"}, {}, [this](const Event& e) {
+  subscription_ = rt_.bus().subscribe({"kb.assert", "kb.retract", kSpeechHeard}, {}, [this](const Event& e) {
     std::lock_guard lock(mu_);
     kb_events_.push_back(e);
   });
@@ -90,7 +90,7 @@ std::vector<AgendaEvent> SkillBridge::take_events() {
   }
   std::vector<AgendaEvent> out;
   for (const auto& e : kb) {
-    if (e.name == "speech.heard") out.push_back({e.name, e.payload, "", 0});  // a spoken order, maybe
+    if (e.name == kSpeechHeard) out.push_back({e.name, e.payload, "", 0});  // a spoken order, maybe
     else if (kb_) apply_object_event(*kb_, e.name, e.payload);
   }
   for (const auto& e : server_.take_events()) {
@@ -98,7 +98,7 @@ std::vector<AgendaEvent> SkillBridge::take_events() {
     // Not an activation of ours (`fovea serve`'s skill.activate shares the server): the agenda
     // must not take its events for those of a call of the same skill.
     if (it == call_of_.end()) continue;
-    if (e.name == "speech.heard" && e.end == skills::SkillEvent::End::none) continue;  // passed on above, once
+    if (e.name == kSpeechHeard && e.end == skills::SkillEvent::End::none) continue;  // passed on above, once
     const int call = it->second;
     out.push_back({e.name, e.payload, e.skill, call});
     if (e.end != skills::SkillEvent::End::none) {

@@ -15,8 +15,6 @@
 
 namespace fovea::seq {
 
-inline constexpr const char* kSpeechHeard = "speech.heard";
-
 struct SpokenOrder {
   std::string text;   // as heard
   std::string entry;  // the order as an agenda entry, when it parsed

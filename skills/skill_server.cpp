@@ -7,14 +7,19 @@ namespace fovea::skills {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+std::string describe(const Diagnostics& d) { return d.empty() ? std::string("unknown problem") : format(d.front()); }
+
+}  // namespace
+
 SkillServer::SkillServer(Runtime& runtime, const fs::path& base, const json& base_args) : rt_(runtime) {
   if (!base.empty()) {
     LoadOptions load;
     for (const auto& [k, v] : base_args.items()) load.args[k] = v;
     LoadResult r = load_graph_file(base, load);
     if (r.ok()) base_ = std::move(r.graph);
-    else
-      base_error_ = "base behaviour: " + (r.errors.empty() ? std::string("unknown problem") : format(r.errors.front()));
+    else base_error_ = "base behaviour: " + describe(r.errors);
   }
   subscription_ = rt_.bus().subscribe({}, {}, [this](const Event& e) { on_event(e); });
 }
@@ -43,8 +48,6 @@ const SkillBinding* SkillServer::find(const std::string& name) const {
 }
 
 namespace {
-
-std::string describe(const Diagnostics& d) { return d.empty() ? std::string("unknown problem") : format(d.front()); }
 
 // Adds one skill's behaviour to `into`. A node of the base that the behaviour configures
 // differently (motion control with the skill's goal) is the skill's while it is active; a node

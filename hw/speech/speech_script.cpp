@@ -20,7 +20,8 @@ std::string trimmed(const std::string& s) {
 }  // namespace
 
 NodeSpec SpeechScript::spec() {
-  return SpecBuilder("speech.script", "sentences people say to the robot, from a file of \"seconds<TAB>sentence\" lines")
+  return SpecBuilder("speech.script",
+                     "sentences people say to the robot, from a file of \"seconds<TAB>sentence\" lines")
       .source(SourceKind::file)
       .output(kText, "text", "one line's sentence, at its time on the engine clock")
       .path("path", nullptr, "the script: \"seconds<TAB>sentence\" per line, seconds since the source started")
@@ -51,13 +52,16 @@ std::vector<SpeechScript::Line> SpeechScript::parse(const std::string& content, 
   return lines;
 }
 
-void SpeechScript::configure(const Params& p) {
-  const std::string path = p.get<std::string>("path");
+std::vector<SpeechScript::Line> SpeechScript::load(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError("speech.script: cannot read " + path);
   std::ostringstream content;
   content << in.rdbuf();
-  lines_ = parse(content.str(), path);
+  return parse(content.str(), path);
+}
+
+void SpeechScript::configure(const Params& p) {
+  lines_ = load(p.get<std::string>("path"));
   tick_ = p.get<double>("tick");
   next_ = 0;
   start_.reset();

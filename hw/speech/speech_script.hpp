@@ -35,6 +35,8 @@ class SpeechScript final : public Node {
   };
   // Parses a script; throws ConfigError naming `name` and the line.
   static std::vector<Line> parse(const std::string& content, const std::string& name);
+  // Reads and parses the file at `path`; throws ConfigError when it cannot be read or parsed.
+  static std::vector<Line> load(const std::string& path);
 
   void configure(const Params& p) override;
   void process(Context& ctx) override;
