@@ -55,10 +55,13 @@ int run_eval(const EvalArgs& a, const GlobalOptions& g) {
   }
   if (tty && !a.quiet) std::fprintf(stderr, "\r\033[K");
   for (const auto& r : results) {
-    std::printf("speed=%.3f runs=%d frames=%lld in_view=%lld recognised=%lld rate=%.4f false=%lld ms_per_frame=%.2f\n",
-                r.speed, r.runs, static_cast<long long>(r.frames), static_cast<long long>(r.in_view),
-                static_cast<long long>(r.recognised), r.rate(), static_cast<long long>(r.false_classifications),
-                r.ms_per_frame);
+    std::printf(
+        "speed=%.3f runs=%d frames=%lld in_view=%lld recognised=%lld rate=%.4f whole=%lld whole_recognised=%lld "
+        "whole_rate=%.4f false=%lld ms_per_frame=%.2f\n",
+        r.speed, r.runs, static_cast<long long>(r.frames), static_cast<long long>(r.in_view),
+        static_cast<long long>(r.recognised), r.rate(), static_cast<long long>(r.whole_in_view),
+        static_cast<long long>(r.whole_recognised), r.whole_rate(), static_cast<long long>(r.false_classifications),
+        r.ms_per_frame);
     for (const auto& e : r.examples) std::printf("; false: %s\n", e.c_str());
   }
   const std::string table = recognition_table(results);
@@ -90,7 +93,8 @@ void add_eval_recognition(CLI::App& app, GlobalOptions& g) {
   cmd->add_option("--speeds", a->speeds, "driving speeds (m/s)")->delimiter(',')->capture_default_str();
   cmd->add_option("--seed", a->seed,
                   "layout family: run r at the i-th speed has seed S*1000003 + i*10007 + r, so different S give "
-                  "disjoint seeds (tune on one, report on another)")->capture_default_str();
+                  "disjoint seeds (tune on one, report on another)")
+      ->capture_default_str();
   cmd->add_option("--first-run", a->first_run,
                   "index of the first run (seeds as above): --first-run 80 --runs 80 is the second half of 160 runs")
       ->capture_default_str()

@@ -62,6 +62,12 @@ json object_json(const std::string& name, const std::string& type, const std::st
   return o;
 }
 
+// The radius of the circle the object stands on (a block's half diagonal).
+double footprint_radius(const json& o) {
+  if (o.contains("size")) return 0.5 * std::hypot(o["size"][0].get<double>(), o["size"][1].get<double>());
+  return 0.5 * o.value("diameter", 0.0);
+}
+
 }  // namespace
 
 json recognition_scenario(double speed, uint64_t seed, const std::string& robot, const RecognitionSetup& setup) {
@@ -69,6 +75,10 @@ json recognition_scenario(double speed, uint64_t seed, const std::string& robot,
   const double travel = speed * setup.seconds;
   // Objects along the path, at least 0.7 m apart along it, 1.2–3.0 m to its left: each passes
   // through the field of view at some time of the run (at 0 m/s only those beside the start).
+  // When standing still five objects do not fit 0.7 m apart into 2.4 m; then the last try stands,
+  // but never inside another object: it is moved (x and distance drawn again) until its footprint
+  // keeps kClearance from every other one. Layouts that keep the spacing draw no extra numbers.
+  constexpr double kClearance = 0.05;
   json objects = json::array();
   std::vector<double> xs;
   for (int i = 0; i < setup.objects; ++i) {
@@ -79,17 +89,35 @@ json recognition_scenario(double speed, uint64_t seed, const std::string& robot,
       for (double o : xs) apart = apart && std::abs(o - x) >= 0.7;
       if (apart) break;
     }
-    xs.push_back(x);
     const Kind& k = kinds()[rng.pick(kinds().size())];
     const std::string color = k.colors[rng.pick(k.colors.size())];
-    objects.push_back(object_json("o" + std::to_string(i), k.type, color, x, rng.uniform(1.2, 3.0), rng));
+    json o = object_json("o" + std::to_string(i), k.type, color, x, rng.uniform(1.2, 3.0), rng);
+    const auto clashes = [&] {
+      for (const auto& other : objects) {
+        const double gap = std::hypot(o["pos"][0].get<double>() - other["pos"][0].get<double>(),
+                                      o["pos"][1].get<double>() - other["pos"][1].get<double>());
+        if (gap < footprint_radius(o) + footprint_radius(other) + kClearance) return true;
+      }
+      return false;
+    };
+    for (int attempt = 0; attempt < 1000 && clashes(); ++attempt)
+      o["pos"] = {rng.uniform(-1.2, 1.2 + travel), rng.uniform(1.2, 3.0)};
+    if (clashes()) throw std::runtime_error("recognition_scenario: no room for object " + std::to_string(i));
+    xs.push_back(o["pos"][0].get<double>());
+    objects.push_back(std::move(o));
   }
-  json lights = json::array({
-      {{"name", "window"}, {"type", "window"}, {"pos", {1.5 + travel / 2, 5.44, 1.5}}, {"normal", {0, -1}},
-       {"width", 2.0}, {"height", 1.4}, {"intensity", 1.0}, {"range", 5}},
-      {{"name", "lamp1"}, {"type", "lamp"}, {"pos", {-1.0, 2.0, 2.5}}, {"intensity", 0.8}, {"range", 3.5}},
-      {{"name", "lamp2"}, {"type", "lamp"}, {"pos", {2.5, 2.5, 2.5}}, {"intensity", 0.8}, {"range", 3.5}},
-      {{"name", "lamp3"}, {"type", "lamp"}, {"pos", {5.0, 1.5, 2.5}}, {"intensity", 0.7}, {"range", 3.5}}});
+  json lights = json::array(
+      {{{"name", "window"},
+        {"type", "window"},
+        {"pos", {1.5 + travel / 2, 5.44, 1.5}},
+        {"normal", {0, -1}},
+        {"width", 2.0},
+        {"height", 1.4},
+        {"intensity", 1.0},
+        {"range", 5}},
+       {{"name", "lamp1"}, {"type", "lamp"}, {"pos", {-1.0, 2.0, 2.5}}, {"intensity", 0.8}, {"range", 3.5}},
+       {{"name", "lamp2"}, {"type", "lamp"}, {"pos", {2.5, 2.5, 2.5}}, {"intensity", 0.8}, {"range", 3.5}},
+       {{"name", "lamp3"}, {"type", "lamp"}, {"pos", {5.0, 1.5, 2.5}}, {"intensity", 0.7}, {"range", 3.5}}});
   std::ostringstream name;
   name << "table1-v" << speed << "-seed" << seed;
   return {{"fovea_scenario", 1},
@@ -135,9 +163,14 @@ void dump_run(const RecognitionOptions& opt, const json& scenario, const std::ma
   for (const auto& [seq, s] : truth) {
     json objects = json::array();
     for (const auto& o : s.objects)
-      objects.push_back({{"index", o.index}, {"type", o.type}, {"color", o.color},
-                         {"box", {o.box[0], o.box[1], o.box[2], o.box[3]}}, {"visible", o.visible},
-                         {"sampled", o.sampled}, {"distance", o.distance}});
+      objects.push_back({{"index", o.index},
+                         {"type", o.type},
+                         {"color", o.color},
+                         {"box", {o.box[0], o.box[1], o.box[2], o.box[3]}},
+                         {"visible", o.visible},
+                         {"sampled", o.sampled},
+                         {"whole", o.whole},
+                         {"distance", o.distance}});
     t << json{{"seq", seq}, {"objects", objects}}.dump() << "\n";
   }
   for (const auto& e : fs::directory_iterator(opt.scratch))
@@ -161,7 +194,8 @@ std::vector<SpeedResult> run_recognition(const Registry& registry, const Recogni
       const uint64_t seed = opt.seed * 1000003ull + si * 10007ull + static_cast<uint64_t>(opt.first_run + run);
       const json scenario = recognition_scenario(res.speed, seed, robot.string());
       auto sr = sim::load_scenario_text(scenario.dump(), scenario["name"].get<std::string>() + ".json", opt.scratch);
-      if (!sr.ok()) throw std::runtime_error("scenario " + scenario["name"].get<std::string>() + ": " + format(sr.errors.front()));
+      if (!sr.ok())
+        throw std::runtime_error("scenario " + scenario["name"].get<std::string>() + ": " + format(sr.errors.front()));
       auto world = std::make_shared<sim::World>(std::move(sr.scenario));
       world->set_duration(kSetup.seconds);
       LoadOptions load;
@@ -187,11 +221,16 @@ std::vector<SpeedResult> run_recognition(const Registry& registry, const Recogni
       }
       sim::unregister_world("sim");
       // Score: per object of the run, was it ever in view, and ever classified right?
-      std::set<size_t> in_view, recognised;
+      std::set<size_t> in_view, recognised, whole;
       for (const auto& [seq, s] : truth)
-        for (const auto& o : s.objects) in_view.insert(o.index);
+        for (const auto& o : s.objects) {
+          in_view.insert(o.index);
+          if (o.whole && o.visible >= kClearFraction * o.sampled) whole.insert(o.index);
+        }
       std::ifstream in(objects_file);
-      if (!in) throw std::runtime_error("the graph wrote no " + objects_file.string() + " (an io.jsonl_sink at ${out}/objects.jsonl)");
+      if (!in)
+        throw std::runtime_error("the graph wrote no " + objects_file.string() +
+                                 " (an io.jsonl_sink at ${out}/objects.jsonl)");
       for (std::string line; std::getline(in, line);) {
         const json p = json::parse(line);
         if (p.value("source", "") != "cam") continue;
@@ -218,6 +257,8 @@ std::vector<SpeedResult> run_recognition(const Registry& registry, const Recogni
       res.frames += static_cast<int64_t>(truth.size());
       res.in_view += static_cast<int64_t>(in_view.size());
       res.recognised += static_cast<int64_t>(recognised.size());
+      res.whole_in_view += static_cast<int64_t>(whole.size());
+      for (size_t i : whole) res.whole_recognised += recognised.count(i) ? 1 : 0;
       ++res.runs;
       if (opt.progress) {
         std::ostringstream line;
@@ -234,14 +275,17 @@ std::vector<SpeedResult> run_recognition(const Registry& registry, const Recogni
 
 std::string recognition_table(const std::vector<SpeedResult>& results) {
   std::ostringstream t;
-  t << "| speed (mm/s) | runs | frames | objects in view | recognised | rate | false classifications | ms/frame |\n"
-       "|---|---|---|---|---|---|---|---|\n";
+  t << "| speed (mm/s) | runs | frames | objects in view | recognised | rate | seen whole | recognised | rate (whole) "
+       "| false classifications | ms/frame |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|\n";
   char buf[256];
   for (const auto& r : results) {
-    std::snprintf(buf, sizeof buf, "| %.0f | %d | %lld | %lld | %lld | %.1f %% | %lld | %.2f |\n", r.speed * 1000, r.runs,
-                  static_cast<long long>(r.frames), static_cast<long long>(r.in_view),
-                  static_cast<long long>(r.recognised), 100 * r.rate(), static_cast<long long>(r.false_classifications),
-                  r.ms_per_frame);
+    std::snprintf(buf, sizeof buf,
+                  "| %.0f | %d | %lld | %lld | %lld | %.1f %% | %lld | %lld | %.1f %% | %lld | %.2f |\n",
+                  r.speed * 1000, r.runs, static_cast<long long>(r.frames), static_cast<long long>(r.in_view),
+                  static_cast<long long>(r.recognised), 100 * r.rate(), static_cast<long long>(r.whole_in_view),
+                  static_cast<long long>(r.whole_recognised), 100 * r.whole_rate(),
+                  static_cast<long long>(r.false_classifications), r.ms_per_frame);
     t << buf;
   }
   return t.str();

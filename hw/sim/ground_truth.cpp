@@ -47,6 +47,18 @@ std::vector<ObjectInView> objects_in_view(const World& world, const RobotState& 
     v.type = o.type;
     v.color = o.color_name;
     v.distance = (((lo + hi) / 2).cast<double>() - optical_to_world.translation()).norm();
+    const auto inside = [&](const Eigen::Vector3d& q) {
+      if (q.z() <= 0.05) return false;
+      const Eigen::Vector2d px = model.to_pixel(q.x() / q.z(), q.y() / q.z());
+      return px.x() >= options.margin && px.y() >= options.margin && px.x() < model.width() - options.margin &&
+             px.y() < model.height() - options.margin;
+    };
+    v.whole = true;
+    for (int corner = 0; corner < 8 && v.whole; ++corner) {
+      const Eigen::Vector3f c((corner & 1) ? hi.x() : lo.x(), (corner & 2) ? hi.y() : lo.y(),
+                              (corner & 4) ? hi.z() : lo.z());
+      v.whole = inside(world_to_optical * c.cast<double>());
+    }
     double min_x = 1e9, min_y = 1e9, max_x = -1e9, max_y = -1e9;
     const int g = std::max(2, options.grid);
     for (int a = 0; a < g; ++a)
@@ -59,13 +71,14 @@ std::vector<ObjectInView> objects_in_view(const World& world, const RobotState& 
           const Eigen::Vector3f target = lo + (hi - lo).cwiseProduct(f);
           const Eigen::Vector3d q = world_to_optical * target.cast<double>();
           if (q.z() <= 0.05) continue;
-          const Eigen::Vector2d px = model.to_pixel(q.x() / q.z(), q.y() / q.z());
-          if (px.x() < options.margin || px.y() < options.margin || px.x() >= model.width() - options.margin ||
-              px.y() >= model.height() - options.margin)
-            continue;
           const Eigen::Vector3f d = (target - origin).normalized();
           const float mine = first_hit(own, origin, d);
           if (!std::isfinite(mine)) continue;  // the ray through this sample misses the object's shape
+          if (!inside(q)) {
+            ++v.outside;
+            continue;
+          }
+          const Eigen::Vector2d px = model.to_pixel(q.x() / q.z(), q.y() / q.z());
           ++v.sampled;
           if (first_hit(scene.prims, origin, d) + 1e-3f < mine) continue;  // something is in front
           ++v.visible;

@@ -6,7 +6,10 @@
 // Visibility is sampled, not rendered: points on a grid inside each object's bounds are projected
 // through the camera model (with distortion); a sample counts when the ray from the optical
 // centre through it hits that object before anything else of the scene (walls, other objects,
-// persons). An object is "in view" when at least `min_samples` samples count.
+// persons). An object is "in view" when at least `min_samples` samples count. It is "whole" when
+// every corner of its bounds projects inside the image (minus the margin): nothing of it is cut
+// by the image border (the corners of the box lie outside a round object, so this errs towards
+// "not whole").
 
 #include <string>
 #include <vector>
@@ -22,8 +25,10 @@ struct ObjectInView {
   std::string name, type, color;
   Eigen::Vector2d pixel = Eigen::Vector2d::Zero();  // mean image position of the visible samples
   Eigen::Vector4d box = Eigen::Vector4d::Zero();    // x, y, w, h of the visible samples' pixels
-  int visible = 0, sampled = 0;                      // samples that count / inside the image
-  double distance = 0;                               // camera centre to the object's centre (m)
+  int visible = 0, sampled = 0;                     // samples that count / inside the image
+  int outside = 0;                                  // samples on the object beyond the image border
+  bool whole = false;                               // no part of it is outside the image (outside = 0)
+  double distance = 0;                              // camera centre to the object's centre (m)
 };
 
 struct ViewOptions {

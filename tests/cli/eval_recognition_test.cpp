@@ -16,26 +16,36 @@ namespace {
 struct Row {
   double speed = 0, rate = 0;
   long runs = 0, frames = 0, in_view = 0, recognised = 0, false_count = 0;
+  long whole = 0, whole_recognised = 0;  // seen whole and clear; of those recognised
 };
 
 std::vector<Row> rows(const std::string& out) {
   static const std::regex line(
-      R"(speed=([0-9.]+) runs=(\d+) frames=(\d+) in_view=(\d+) recognised=(\d+) rate=([0-9.]+) false=(\d+) ms_per_frame=[0-9.]+)");
+      R"(speed=([0-9.]+) runs=(\d+) frames=(\d+) in_view=(\d+) recognised=(\d+) rate=([0-9.]+) whole=(\d+) )"
+      R"(whole_recognised=(\d+) whole_rate=[0-9.]+ false=(\d+) ms_per_frame=[0-9.]+)");
   std::vector<Row> r;
   std::istringstream in(out);
   for (std::string l; std::getline(in, l);) {
     std::smatch m;
     if (!std::regex_match(l, m, line)) continue;
-    r.push_back({std::stod(m[1]), std::stod(m[6]), std::stol(m[2]), std::stol(m[3]), std::stol(m[4]),
-                 std::stol(m[5]), std::stol(m[7])});
+    r.push_back({std::stod(m[1]), std::stod(m[6]), std::stol(m[2]), std::stol(m[3]), std::stol(m[4]), std::stol(m[5]),
+                 std::stol(m[9]), std::stol(m[7]), std::stol(m[8])});
   }
   return r;
 }
 
 TEST(EvalRecognition, SmokeRunIsDeterministicAndFindsTheObjects) {
   test::TempDir dir("fovea-eval-recognition");
-  const std::vector<std::string> args{"eval-recognition", "--graph", test::source_path("graphs/behaviours/recognize.json"),
-                                      "--runs", "1", "--speeds", "0,0.3", "--out", dir.path().string(), "-q"};
+  const std::vector<std::string> args{"eval-recognition",
+                                      "--graph",
+                                      test::source_path("graphs/behaviours/recognize.json"),
+                                      "--runs",
+                                      "1",
+                                      "--speeds",
+                                      "0,0.3",
+                                      "--out",
+                                      dir.path().string(),
+                                      "-q"};
   auto a = test::run_fovea(args, test::Streams::separate);
   ASSERT_EQ(a.exit_code, 0) << a.out << a.err;
   auto r = rows(a.out);
@@ -49,6 +59,9 @@ TEST(EvalRecognition, SmokeRunIsDeterministicAndFindsTheObjects) {
     // and model base). The rates are the full benchmark's business (tools/dev bench, docs/table-1.md).
     EXPECT_GE(row.recognised, 1) << a.out;
     EXPECT_EQ(row.false_count, 0) << a.out;
+    EXPECT_LE(row.whole, row.in_view);
+    EXPECT_LE(row.whole_recognised, row.whole);
+    EXPECT_LE(row.whole_recognised, row.recognised);
   }
   auto b = test::run_fovea(args, test::Streams::separate);
   ASSERT_EQ(b.exit_code, 0);
@@ -58,6 +71,7 @@ TEST(EvalRecognition, SmokeRunIsDeterministicAndFindsTheObjects) {
     EXPECT_EQ(r2[i].recognised, r[i].recognised);
     EXPECT_EQ(r2[i].in_view, r[i].in_view);
     EXPECT_EQ(r2[i].false_count, r[i].false_count);
+    EXPECT_EQ(r2[i].whole_recognised, r[i].whole_recognised);
   }
 }
 

@@ -31,6 +31,27 @@ TEST(GroundTruth, TheBallAheadIsInViewNearTheImageCentre) {
   EXPECT_NEAR(seen[0].distance, 3.0, 0.3);
 }
 
+TEST(GroundTruth, ABallCutByTheImageBorderIsInViewButNotWhole) {
+  sim::World world(scenario_from(dark_world("", kBalls)));
+  const auto ahead = sim::objects_in_view(world, looking(0, -0.25), 0, 0);
+  ASSERT_EQ(ahead.size(), 1u);
+  EXPECT_TRUE(ahead[0].whole);
+  EXPECT_EQ(ahead[0].outside, 0);
+  // Panning right moves the red ball towards the image's left border and out: while every sample
+  // is inside the image it may still be whole (the corners of its box reach further than the
+  // ball); once some samples fall outside it never is.
+  bool cut_seen = false;
+  for (double pan = 0; pan < 0.8; pan += 0.01) {
+    const auto seen = sim::objects_in_view(world, looking(-pan, -0.25), 0, 0);
+    if (seen.empty()) break;
+    if (seen[0].outside > 0) {
+      EXPECT_FALSE(seen[0].whole) << "pan " << pan << ": " << seen[0].outside << " samples outside";
+      cut_seen = true;
+    }
+  }
+  EXPECT_TRUE(cut_seen) << "no pan put the ball across the border";
+}
+
 TEST(GroundTruth, PanningLeftBringsTheOtherBallIntoView) {
   sim::World world(scenario_from(dark_world("", kBalls)));
   auto seen = sim::objects_in_view(world, looking(1.5708, -0.35), 0, 0);
