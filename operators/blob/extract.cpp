@@ -36,21 +36,28 @@ void set_shape(Blob& b, const Moments& m) {
 }
 
 // The blobs of one mask that pass the size filters (at most `max_blobs` plus ties).
-// Whether another mask covers the rows under the box [x, y, w, h] across a tenth of its width:
-// something of another colour stands in front of the object's foot.
-bool foot_hidden(const Masks& masks, size_t own, const std::array<int, 4>& box, int rows) {
-  const int x0 = box[0], x1 = box[0] + box[2], y0 = box[1] + box[3];
+// Whether another mask touches the blob's foot: in how many of its columns a pixel of another
+// mask lies within `rows` rows under the blob's lowest pixel of that column. Something of another
+// colour stands in front of the foot when that holds for kFootCover of the blob's width.
+constexpr int kFootCover = 3;  // 1/3
+bool foot_hidden(const Masks& masks, size_t own, const cv::Mat& labels, int label, const std::array<int, 4>& box,
+                 int rows) {
+  const int x0 = box[0], x1 = box[0] + box[2], y0 = box[1], y1 = box[1] + box[3];
   int hit = 0;
   for (int x = x0; x < x1; ++x) {
+    int bottom = y1 - 1;
+    while (bottom >= y0 && labels.at<int>(bottom, x) != label) --bottom;
+    if (bottom < y0) continue;
     bool covered = false;
     for (size_t i = 0; i < masks.size() && !covered; ++i) {
       const cv::Mat& o = masks[i].mask;
       if (i == own || o.empty() || x >= o.cols) continue;  // masks of another size: only where they overlap
-      for (int y = y0; y < std::min(y0 + rows, o.rows) && !covered; ++y) covered = o.at<uchar>(y, x) != 0;
+      for (int y = bottom + 1; y <= std::min(bottom + rows, o.rows - 1) && !covered; ++y)
+        covered = o.at<uchar>(y, x) != 0;
     }
     hit += covered;
   }
-  return hit > 0 && 10 * hit >= box[2];
+  return hit > 0 && kFootCover * hit >= box[2];
 }
 
 void mask_blobs(const Masks& masks, size_t index, const BlobLimits& limits, Blobs& out) {
@@ -69,7 +76,7 @@ void mask_blobs(const Masks& masks, size_t index, const BlobLimits& limits, Blob
                   s[cv::CC_STAT_TOP] + s[cv::CC_STAT_HEIGHT] > m.mask.rows - e))
       continue;  // cut by the image border: not the object's shape
     if (limits.foot_rows > 0 &&
-        foot_hidden(masks, index,
+        foot_hidden(masks, index, labels, l,
                     {s[cv::CC_STAT_LEFT], s[cv::CC_STAT_TOP], s[cv::CC_STAT_WIDTH], s[cv::CC_STAT_HEIGHT]},
                     limits.foot_rows))
       continue;  // behind something of another colour: its foot is hidden
@@ -145,7 +152,9 @@ NodeSpec BlobExtract::spec() {
       .integer("max_size", 0, 0, {}, "largest blob kept (pixels); 0 = no limit", true)
       .integer("max_blobs", 0, 0, {}, "keep the largest N blobs over all masks; 0 = all", true)
       .integer("foot_rows", 0, 0, {},
-               "drop blobs with another mask's pixels in this many rows under them (a hidden foot); 0 = off", true)
+               "drop blobs with another mask's pixels in this many rows under a third of their columns (a hidden "
+               "foot); 0 = off",
+               true)
       .integer(
           "edge_margin", 0, 0, {},
           "drop blobs whose bounding box comes within this many pixels of the image edge (cut objects); 0 = keep all",

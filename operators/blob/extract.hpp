@@ -13,10 +13,11 @@
 //                        object's (half a trashcan is a slim cylinder), so a restrictive classifier
 //                        must not see it
 //           foot_rows    (int ≥ 0, default 0 = off, dynamic)  drop blobs with pixels of another
-//                        mask in the `foot_rows` rows under their bounding box across at least a
-//                        tenth of its width: the object stands behind another one that hides its
-//                        foot, so realsize (from the floor point under the foot) and shape are
-//                        not its own (the top of a trashcan behind another is a square block)
+//                        mask in the `foot_rows` rows under their lowest pixel in at least a
+//                        third of their columns: the object stands behind another one that hides
+//                        its foot, so realsize (from the floor point under the foot) and shape are
+//                        not its own (the top of a trashcan behind another is a square block).
+//                        Less contact (a bottle's neck under a block's corner) is not a hidden foot
 //           connectivity (4|8, default 8)
 //           robot        (path, default "")  robot description (graphs/robots/b21.json): with
 //                        it, frames whose pose has a tilt get `realsize`

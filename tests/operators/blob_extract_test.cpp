@@ -99,9 +99,9 @@ TEST(BlobExtract, SinglePixelsAndLinesHaveFiniteFeatures) {
 
 TEST(BlobExtract, SizeFiltersAndMaxBlobsLargestFirst) {
   cv::Mat red = blank(), blue = blank();
-  red(cv::Rect(0, 0, 10, 10)).setTo(255);    // 100
-  red(cv::Rect(50, 0, 5, 5)).setTo(255);     // 25
-  red(cv::Rect(100, 0, 2, 2)).setTo(255);    // 4
+  red(cv::Rect(0, 0, 10, 10)).setTo(255);     // 100
+  red(cv::Rect(50, 0, 5, 5)).setTo(255);      // 25
+  red(cv::Rect(100, 0, 2, 2)).setTo(255);     // 4
   blue(cv::Rect(0, 100, 20, 10)).setTo(255);  // 200
   blue(cv::Rect(50, 100, 7, 7)).setTo(255);   // 49
   const Masks masks{{"red", red}, {"blue", blue}};
@@ -157,11 +157,34 @@ TEST(BlobExtract, FootRowsDropBlobsStandingBehindAnotherColour) {
   ASSERT_EQ(b.size(), 3u);
   for (const auto& x : b) EXPECT_NE(x.bbox, (std::array<int, 4>{100, 40, 40, 30})) << "the hidden one is dropped";
   EXPECT_EQ(extract(masks, {{"foot_rows", 2}}).size(), 4u);  // the gap of 2 rows is not reached
-  // A sliver of another colour under less than a tenth of the width does not count.
+  // Another colour touching less than a third of the width (a bottle's neck under a block's
+  // corner) does not hide the foot; a third does.
   cv::Mat red = blank(), green = blank();
   red(cv::Rect(100, 40, 40, 30)).setTo(255);
-  green(cv::Rect(100, 70, 3, 5)).setTo(255);
+  green(cv::Rect(100, 70, 13, 5)).setTo(255);
   EXPECT_EQ(extract({{"red", red}, {"green", green}}, {{"foot_rows", 4}, {"min_size", 1}}).size(), 2u);
+  green(cv::Rect(100, 70, 14, 5)).setTo(255);
+  EXPECT_EQ(extract({{"red", red}, {"green", green}}, {{"foot_rows", 4}, {"min_size", 1}}).size(), 1u);
+}
+
+TEST(BlobExtract, FootRowsLookUnderEachColumnsLowestPixel) {
+  // An L: a post (columns 100..115, rows 40..79) and an arm (columns 100..139, rows 40..49).
+  // Under the arm's columns the blob ends at row 49; another colour at rows 80..83 there lies 30
+  // rows under it, not at its foot, though it is right under the bounding box.
+  cv::Mat yellow = blank(), blue = blank();
+  yellow(cv::Rect(100, 40, 16, 40)).setTo(255);
+  yellow(cv::Rect(100, 40, 40, 10)).setTo(255);
+  blue(cv::Rect(118, 80, 22, 4)).setTo(255);
+  const Masks masks{{"yellow", yellow}, {"blue", blue}};
+  const auto yellows = [&] {
+    int n = 0;
+    for (const auto& b : extract(masks, {{"foot_rows", 4}, {"min_size", 1}})) n += b.color == "yellow";
+    return n;
+  };
+  EXPECT_EQ(yellows(), 1);
+  // Under the post's foot it is hidden: the post's 16 of the blob's 40 columns touch.
+  blue(cv::Rect(96, 80, 20, 4)).setTo(255);
+  EXPECT_EQ(yellows(), 0);
 }
 
 TEST(BlobExtract, SizeLimitsChangeWhileActive) {
