@@ -5,8 +5,7 @@
 #include <numbers>
 #include <tuple>
 
-#include <opencv2/imgproc.hpp>
-
+#include "operators/blob/run_components.hpp"
 #include "robot/camera_geometry.hpp"
 
 namespace fovea::ops {
@@ -16,11 +15,7 @@ namespace {
 // The stable order of the header, without the centroid (known only after the moment pass).
 auto coarse_key(const Blob& b) { return std::make_tuple(-b.size, b.bbox[1], b.bbox[0], b.bbox[2], b.bbox[3]); }
 
-struct Moments {
-  int64_t sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
-};
-
-void set_shape(Blob& b, const Moments& m) {
+void set_shape(Blob& b, const RunComponent& m) {
   const double n = b.size, cx = static_cast<double>(m.sx) / n, cy = static_cast<double>(m.sy) / n;
   b.centroid = {cx, cy};
   // Central moments of unit-square pixels: each pixel adds 1/12 to the variances.
@@ -35,7 +30,6 @@ void set_shape(Blob& b, const Moments& m) {
   b.fill = static_cast<double>(b.bbox[2]) * b.bbox[3] / n;
 }
 
-// The blobs of one mask that pass the size filters (at most `max_blobs` plus ties).
 // Whether another mask covers the rows under the box [x, y, w, h] across a tenth of its width:
 // something of another colour stands in front of the object's foot.
 bool foot_hidden(const Masks& masks, size_t own, const std::array<int, 4>& box, int rows) {
@@ -53,63 +47,38 @@ bool foot_hidden(const Masks& masks, size_t own, const std::array<int, 4>& box, 
   return hit > 0 && 10 * hit >= box[2];
 }
 
-void mask_blobs(const Masks& masks, size_t index, const BlobLimits& limits, Blobs& out) {
+// The blobs of one mask that pass the filters (at most `max_blobs` plus ties), with their shapes.
+void mask_blobs(const Masks& masks, size_t index, const BlobLimits& limits, std::vector<RunComponent>& components,
+                Blobs& out) {
   const NamedMask& m = masks[index];
   if (m.mask.empty()) return;
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(m.mask, labels, stats, centroids, limits.connectivity, CV_32S);
-  std::vector<std::pair<Blob, int>> kept;  // blob, label
-  for (int l = 1; l < n; ++l) {
-    const int* s = stats.ptr<int>(l);
-    const int area = s[cv::CC_STAT_AREA];
+  run_components(m.mask, limits.connectivity, components);
+  std::vector<std::pair<Blob, const RunComponent*>> kept;
+  for (const RunComponent& c : components) {
+    const auto area = static_cast<int>(c.n);
     if (area < limits.min_size || (limits.max_size > 0 && area > limits.max_size)) continue;
+    const std::array<int, 4> box{c.x0, c.y0, c.x1 - c.x0, c.y1 - c.y0};
     const int e = limits.edge_margin;
-    if (e > 0 && (s[cv::CC_STAT_LEFT] < e || s[cv::CC_STAT_TOP] < e ||
-                  s[cv::CC_STAT_LEFT] + s[cv::CC_STAT_WIDTH] > m.mask.cols - e ||
-                  s[cv::CC_STAT_TOP] + s[cv::CC_STAT_HEIGHT] > m.mask.rows - e))
+    if (e > 0 && (c.x0 < e || c.y0 < e || c.x1 > m.mask.cols - e || c.y1 > m.mask.rows - e))
       continue;  // cut by the image border: not the object's shape
-    if (limits.foot_rows > 0 &&
-        foot_hidden(masks, index,
-                    {s[cv::CC_STAT_LEFT], s[cv::CC_STAT_TOP], s[cv::CC_STAT_WIDTH], s[cv::CC_STAT_HEIGHT]},
-                    limits.foot_rows))
+    if (limits.foot_rows > 0 && foot_hidden(masks, index, box, limits.foot_rows))
       continue;  // behind something of another colour: its foot is hidden
     Blob b;
-    b.bbox = {s[cv::CC_STAT_LEFT], s[cv::CC_STAT_TOP], s[cv::CC_STAT_WIDTH], s[cv::CC_STAT_HEIGHT]};
+    b.bbox = box;
     b.size = area;
     b.color = m.name;
-    kept.emplace_back(std::move(b), l);
+    kept.emplace_back(std::move(b), &c);
   }
   std::sort(kept.begin(), kept.end(),
             [](const auto& a, const auto& b) { return coarse_key(a.first) < coarse_key(b.first); });
   if (limits.max_blobs > 0 && kept.size() > static_cast<size_t>(limits.max_blobs)) {
-    size_t end = static_cast<size_t>(limits.max_blobs);  // keep ties with the last one: no label order leaks
+    size_t end = static_cast<size_t>(limits.max_blobs);  // keep ties with the last one: no scan order leaks
     while (end < kept.size() && coarse_key(kept[end].first) == coarse_key(kept[end - 1].first)) ++end;
     kept.resize(end);
   }
-  if (kept.empty()) return;
-  // One pass over the box the kept blobs span, moments per kept label.
-  std::vector<int> slot(static_cast<size_t>(n), -1);
-  int x0 = labels.cols, x1 = 0, y0 = labels.rows, y1 = 0;
-  for (size_t i = 0; i < kept.size(); ++i) {
-    const auto& box = kept[i].first.bbox;
-    slot[static_cast<size_t>(kept[i].second)] = static_cast<int>(i);
-    x0 = std::min(x0, box[0]), x1 = std::max(x1, box[0] + box[2]);
-    y0 = std::min(y0, box[1]), y1 = std::max(y1, box[1] + box[3]);
-  }
-  std::vector<Moments> acc(kept.size());
-  for (int y = y0; y < y1; ++y) {
-    const int* row = labels.ptr<int>(y);
-    for (int x = x0; x < x1; ++x) {
-      if (row[x] == 0) continue;
-      const int s = slot[static_cast<size_t>(row[x])];
-      if (s < 0) continue;
-      Moments& a = acc[static_cast<size_t>(s)];
-      a.sx += x, a.sy += y, a.sxx += int64_t{x} * x, a.sxy += int64_t{x} * y, a.syy += int64_t{y} * y;
-    }
-  }
-  for (size_t i = 0; i < kept.size(); ++i) {
-    set_shape(kept[i].first, acc[i]);
-    out.push_back(std::move(kept[i].first));
+  for (auto& [blob, c] : kept) {
+    set_shape(blob, *c);
+    out.push_back(std::move(blob));
   }
 }
 
@@ -118,8 +87,9 @@ void mask_blobs(const Masks& masks, size_t index, const BlobLimits& limits, Blob
 Blobs extract_blobs(const Masks& masks, const BlobLimits& limits) {
   Blobs out;
   std::vector<size_t> mask_of;
+  std::vector<RunComponent> components;  // one buffer for every mask
   for (size_t i = 0; i < masks.size(); ++i) {
-    mask_blobs(masks, i, limits, out);
+    mask_blobs(masks, i, limits, components, out);
     mask_of.resize(out.size(), i);
   }
   std::vector<size_t> order(out.size());

@@ -36,10 +36,12 @@
 //   the depth d of the floor point seen by the blob's bottom-centre pixel (where an object resting
 //   on the floor touches it). Absent without a robot, without a tilt in the frame's pose, or when
 //   that pixel looks above the horizon. Wrong for objects not resting on the floor (on a table).
-// Moments come from one pass over the label image of connectedComponentsWithStats, accumulated
-// only for the labels that pass the size filters. Label numbers depend on OpenCV's thread count
-// (DESIGN §14), so they are never exposed: blobs are sorted by size (descending), then bbox y, x,
-// w, h, then mask order, then centroid.
+// Regions, sizes, boxes and moment sums come from a run-based labelling that accumulates the sums
+// per run (run_components.hpp): no label image, the same integers a pass over
+// connectedComponentsWithStats' labels gives, about 100 times faster than it on the benchmark's
+// masks (docs/object-recognition.md, figures). No scan or label order is exposed (OpenCV's
+// depended on its thread count, DESIGN §14): blobs are sorted by size (descending), then bbox y,
+// x, w, h, then mask order, then centroid.
 
 #include <optional>
 

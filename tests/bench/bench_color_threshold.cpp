@@ -15,7 +15,12 @@
 //   BM_SegmentLoop   the same work by hand: threshold_colors, then per mask
 //                    connectedComponentsWithStats and cv::moments (binaryImage) of each kept
 //                    component's pixels in its box, the 20 largest over all masks
+//   BM_SegmentLabelsOnly  threshold_colors + connectedComponentsWithStats of each mask
 // Both count blobs and add up their sizes; the run fails if they disagree.
+// Labelling alone (ms_per_frame = the 4 masks of a frame, thresholded beforehand):
+//   BM_MaskLabels/algorithm:A/stats:S  OpenCV's connectedComponents (S = 0) or ...WithStats (1)
+//                   with algorithm A (-1 default = Spaghetti, 1 BBDT, 2 Spaghetti, 3 SAUF)
+//   BM_MaskRuns/connectivity:C  blob.extract's run-based labelling with its moment sums
 
 #include <cstring>
 
@@ -29,6 +34,7 @@
 #include "engine/registry.hpp"
 #include "engine/runtime.hpp"
 #include "operators/blob/extract.hpp"
+#include "operators/blob/run_components.hpp"
 #include "operators/color/threshold.hpp"
 #include "operators/register.hpp"
 #include "tests/bench/bench_support.hpp"
@@ -285,6 +291,53 @@ void BM_SegmentLabelsOnly(benchmark::State& state) {
   state.counters["ms_per_frame"] = per_unit(static_cast<double>(kFrames));
 }
 
+// ---- labelling alone, on the 4 masks of each frame (thresholded once, outside the timing) ----
+
+const std::vector<cv::Mat>& frame_masks() {
+  static const std::vector<cv::Mat> all = [] {
+    std::vector<cv::Mat> out, masks;
+    const auto t = tests();
+    for (const auto& f : frames()) {
+      ops::threshold_colors(f, t, masks);
+      for (const auto& m : masks) out.push_back(m.clone());
+    }
+    return out;
+  }();
+  return all;
+}
+
+// OpenCV's labelling of each mask. Args: algorithm (cv::ConnectedComponentsAlgorithmsTypes:
+// -1 default, 1 Grana = BBDT, 2 Bolelli = Spaghetti, 3 SAUF = Wu), stats (0 labels only, 1 with
+// stats). Counter: components per frame (4 masks).
+void BM_MaskLabels(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const auto algorithm = static_cast<int>(state.range(0));
+  const bool with_stats = state.range(1) != 0;
+  cv::Mat labels, stats, centroids;
+  int64_t n = 0;
+  for (auto _ : state)
+    for (const auto& m : frame_masks())
+      n += with_stats ? cv::connectedComponentsWithStats(m, labels, stats, centroids, 8, CV_32S, algorithm) - 1
+                      : cv::connectedComponents(m, labels, 8, CV_32S, algorithm) - 1;
+  state.counters["ms_per_frame"] = per_unit(static_cast<double>(kDistinctFrames));
+  state.counters["components_per_frame"] =
+      static_cast<double>(n) / static_cast<double>(state.iterations()) / kDistinctFrames;
+}
+
+// blob.extract's run-based labelling of the same masks, moment sums included.
+void BM_MaskRuns(benchmark::State& state) {
+  std::vector<ops::RunComponent> components;
+  int64_t n = 0;
+  for (auto _ : state)
+    for (const auto& m : frame_masks()) {
+      ops::run_components(m, static_cast<int>(state.range(0)), components);
+      n += static_cast<int64_t>(components.size());
+    }
+  state.counters["ms_per_frame"] = per_unit(static_cast<double>(kDistinctFrames));
+  state.counters["components_per_frame"] =
+      static_cast<double>(n) / static_cast<double>(state.iterations()) / kDistinctFrames;
+}
+
 BENCHMARK(BM_Copy);
 BENCHMARK(BM_Memcpy);
 BENCHMARK(BM_Threshold)->ArgName("vector")->Arg(1)->Arg(0);
@@ -293,6 +346,12 @@ BENCHMARK(BM_SegmentGraph)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SegmentLabelsOnly)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SegmentDirect)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SegmentLoop)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MaskLabels)
+    ->ArgNames({"algorithm", "stats"})
+    ->ArgsProduct({{-1, 1, 2, 3}, {0, 1}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MaskRuns)->ArgName("connectivity")->Arg(8)->Arg(4)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace fovea::bench

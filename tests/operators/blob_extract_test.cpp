@@ -1,8 +1,11 @@
 // blob.extract: the features of synthetic shapes (disc, axis-aligned and rotated rectangles and
 // ellipses, single pixels and lines), size filters and max_blobs, a sort order that does not
-// depend on OpenCV's thread count, and realsize of a board of known area standing on the floor,
+// depend on OpenCV's thread count, the run-based labelling equal to connectedComponentsWithStats
+// and cv::moments on random masks (4- and 8-connectivity), and realsize of a board of known area standing on the floor,
 // rendered through the robot's camera geometry.
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -10,6 +13,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "operator_test_support.hpp"
+#include "operators/blob/run_components.hpp"
 #include "robot/camera_geometry.hpp"
 
 namespace fovea::testing {
@@ -99,9 +103,9 @@ TEST(BlobExtract, SinglePixelsAndLinesHaveFiniteFeatures) {
 
 TEST(BlobExtract, SizeFiltersAndMaxBlobsLargestFirst) {
   cv::Mat red = blank(), blue = blank();
-  red(cv::Rect(0, 0, 10, 10)).setTo(255);    // 100
-  red(cv::Rect(50, 0, 5, 5)).setTo(255);     // 25
-  red(cv::Rect(100, 0, 2, 2)).setTo(255);    // 4
+  red(cv::Rect(0, 0, 10, 10)).setTo(255);     // 100
+  red(cv::Rect(50, 0, 5, 5)).setTo(255);      // 25
+  red(cv::Rect(100, 0, 2, 2)).setTo(255);     // 4
   blue(cv::Rect(0, 100, 20, 10)).setTo(255);  // 200
   blue(cv::Rect(50, 100, 7, 7)).setTo(255);   // 49
   const Masks masks{{"red", red}, {"blue", blue}};
@@ -197,6 +201,91 @@ TEST(BlobExtract, OrderDoesNotDependOnOpenCVThreads) {
   ASSERT_EQ(four.size(), one.size());
   for (size_t i = 0; i < one.size(); ++i) EXPECT_EQ(to_json(one[i]), to_json(four[i])) << i;
   for (size_t i = 1; i < one.size(); ++i) EXPECT_GE(one[i - 1].size, one[i].size);
+}
+
+// The run-based labelling against OpenCV's: connectedComponentsWithStats for the regions, sizes
+// and boxes, the integer moment sums over its label image, and cv::moments of each region.
+using Sums = std::array<int64_t, 10>;  // n, sx, sy, sxx, sxy, syy, x0, y0, x1, y1
+
+std::vector<Sums> opencv_components(const cv::Mat& mask, int connectivity) {
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, connectivity, CV_32S);
+  std::vector<Sums> out(static_cast<size_t>(std::max(n - 1, 0)), Sums{});
+  for (int y = 0; y < labels.rows; ++y)
+    for (int x = 0; x < labels.cols; ++x)
+      if (const int l = labels.at<int>(y, x); l > 0) {
+        Sums& a = out[static_cast<size_t>(l - 1)];
+        a[0] += 1, a[1] += x, a[2] += y, a[3] += int64_t{x} * x, a[4] += int64_t{x} * y, a[5] += int64_t{y} * y;
+      }
+  for (int l = 1; l < n; ++l) {
+    Sums& a = out[static_cast<size_t>(l - 1)];
+    const int* s = stats.ptr<int>(l);
+    EXPECT_EQ(a[0], s[cv::CC_STAT_AREA]);
+    a[6] = s[cv::CC_STAT_LEFT], a[7] = s[cv::CC_STAT_TOP];
+    a[8] = a[6] + s[cv::CC_STAT_WIDTH], a[9] = a[7] + s[cv::CC_STAT_HEIGHT];
+    const cv::Rect box(s[cv::CC_STAT_LEFT], s[cv::CC_STAT_TOP], s[cv::CC_STAT_WIDTH], s[cv::CC_STAT_HEIGHT]);
+    const cv::Moments m = cv::moments(labels(box) == l, true);  // box-relative, in double
+    EXPECT_EQ(m.m00, static_cast<double>(a[0]));
+    EXPECT_NEAR(m.m10 + box.x * m.m00, static_cast<double>(a[1]), 1e-6 * static_cast<double>(a[1]) + 1e-9);
+    EXPECT_NEAR(m.m01 + box.y * m.m00, static_cast<double>(a[2]), 1e-6 * static_cast<double>(a[2]) + 1e-9);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::vector<Sums> run_sums(const cv::Mat& mask, int connectivity) {
+  std::vector<ops::RunComponent> c;
+  ops::run_components(mask, connectivity, c);
+  std::vector<Sums> out;
+  for (const auto& r : c) out.push_back({r.n, r.sx, r.sy, r.sxx, r.sxy, r.syy, r.x0, r.y0, r.x1, r.y1});
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+void expect_same_components(const cv::Mat& mask, const std::string& what) {
+  for (int connectivity : {4, 8}) {
+    const auto ours = run_sums(mask, connectivity), theirs = opencv_components(mask, connectivity);
+    ASSERT_EQ(ours.size(), theirs.size()) << what << ", connectivity " << connectivity;
+    for (size_t i = 0; i < ours.size(); ++i)
+      ASSERT_EQ(ours[i], theirs[i]) << what << ", connectivity " << connectivity << ", component " << i;
+  }
+}
+
+TEST(BlobExtract, RunLabellingEqualsConnectedComponentsAndMoments) {
+  cv::RNG rng(21);
+  // Noise of every density (specks, diagonal chains, one solid region), odd widths, values other than 255.
+  for (int i = 0; i < 40; ++i) {
+    const int w = 1 + rng.uniform(0, 200) + (i % 4 == 0 ? 64 : 0), h = 1 + rng.uniform(0, 60);
+    cv::Mat noise(h, w, CV_8UC1), m;
+    rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
+    cv::threshold(noise, m, rng.uniform(0, 256), i % 5 == 0 ? 1 : 255, cv::THRESH_BINARY);
+    expect_same_components(m, "random " + std::to_string(w) + "x" + std::to_string(h));
+  }
+  // Shapes and noise on a frame of the camera's size, and a region of it (rows not continuous).
+  cv::Mat frame(480, 640, CV_8UC1, cv::Scalar(0)), noise(480, 640, CV_8UC1);
+  for (int i = 0; i < 30; ++i)
+    cv::circle(frame, {rng.uniform(0, 640), rng.uniform(0, 480)}, rng.uniform(1, 60), 255, cv::FILLED);
+  cv::line(frame, {0, 0}, {639, 479}, 255);
+  frame.row(479).setTo(255), frame.col(0).setTo(255), frame.col(639).setTo(255);
+  rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
+  frame.setTo(0, noise > 230);
+  frame.setTo(255, noise < 20);
+  expect_same_components(frame, "640x480 shapes and noise");
+  expect_same_components(frame(cv::Rect(3, 5, 601, 411)), "ROI");
+  expect_same_components(cv::Mat(7, 130, CV_8UC1, cv::Scalar(255)), "all set");
+  expect_same_components(cv::Mat(7, 130, CV_8UC1, cv::Scalar(0)), "empty");
+  cv::Mat checker(16, 70, CV_8UC1);
+  for (int y = 0; y < checker.rows; ++y)
+    for (int x = 0; x < checker.cols; ++x) checker.at<uchar>(y, x) = (x + y) % 2 ? 255 : 0;
+  expect_same_components(checker, "checkerboard");  // one region for 8, every pixel for 4
+}
+
+TEST(BlobExtract, FourConnectivitySplitsDiagonalNeighbours) {
+  cv::Mat m = blank(20, 20);
+  m(cv::Rect(2, 2, 3, 3)).setTo(255);
+  m(cv::Rect(5, 5, 3, 3)).setTo(255);  // touches the first square at a corner only
+  EXPECT_EQ(extract({{"red", m}}, {{"min_size", 1}}).size(), 1u);
+  EXPECT_EQ(extract({{"red", m}}, {{"min_size", 1}, {"connectivity", "4"}}).size(), 2u);
 }
 
 // A board of w × h metres standing on the floor, facing the camera (its plane perpendicular to
