@@ -70,6 +70,13 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(operators/track/hausdorff.cpp operators/edge/canny.cpp operators/color/threshold.cpp
     operators/blob/extract.cpp operators/blob/run_components.cpp PROPERTIES COMPILE_OPTIONS "-O2")
 endif()
+# color.threshold's wider kernels (operators/color/threshold_kernel.hpp), chosen at run time; on
+# other processors they compile to stubs and the baseline kernel runs.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(operators/color/threshold_avx2.cpp PROPERTIES COMPILE_OPTIONS "-O2;-mavx2")
+  set_source_files_properties(operators/color/threshold_avx512.cpp PROPERTIES COMPILE_OPTIONS
+    "-O2;-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq;-mavx512cd")
+endif()
 
 # ---- fovea_hw: device interfaces and back-ends, the simulated world and camera (hw/sim/) ----
 file(GLOB_RECURSE FOVEA_HW_SOURCES CONFIGURE_DEPENDS hw/*.cpp)

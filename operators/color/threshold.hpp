@@ -17,9 +17,12 @@
 //
 // The per-pixel test has no division: r = R/S ≥ lo (S = R+G+B) is 65536·R ≥ k·S with
 // k = round(65536·lo), evaluated as S − R ≤ ⌊(65536 − k)·S / 65536⌋ (a 16-bit high multiply), and
-// r ≤ hi as R ≤ ⌊k·S / 65536⌋. Bounds therefore act as multiples of 1/65536. The vector path uses
-// OpenCV's universal intrinsics (16 pixels per step on SSE2); the scalar reference evaluates the
-// same inequalities in 64-bit integers and the tests hold both to the same bytes.
+// r ≤ hi as R ≤ ⌊k·S / 65536⌋ (a 16-bit high multiply). Bounds therefore act as multiples of
+// 1/65536. The vector paths (threshold_kernel.hpp) use OpenCV's universal intrinsics at three
+// widths: the baseline (16 pixels a step on SSE2), AVX2 (32) and AVX-512BW (64), the wider two
+// built in their own units and chosen at run time by cv::checkHardwareSupport, so one binary runs
+// on robots without them. The scalar reference evaluates the same inequalities in 64-bit integers;
+// the tests hold every path to its bytes.
 // A malformed table or an unknown colour name is a configuration error at load time.
 
 #include <cstdint>
@@ -37,14 +40,22 @@ struct ColorTest {
   uint32_t r_lo = 0, r_hi = 65536, g_lo = 0, g_hi = 65536;
   // rgb: channel bounds
   uint8_t lo[3] = {0, 0, 0}, hi[3] = {255, 255, 255};  // R, G, B
-  uint16_t s_lo = 0, s_hi = 765;                        // intensity R+G+B
+  uint16_t s_lo = 0, s_hi = 765;                       // intensity R+G+B
 };
 ColorTest compile_color(const ColorRule& rule);
 
-// One mask per test, allocated here (CV_8UC1, the frame's size). `vectorized` = false runs the
-// scalar reference on every pixel.
+// How threshold_colors tests pixels: the scalar reference on every pixel, or a vector width (the
+// tail of a row that no whole vector covers falls to the narrower paths). `best` = the widest the
+// processor supports.
+enum class ThresholdPath { scalar, baseline, avx2, avx512, best };
+// The paths this build can run on this processor, scalar first, the widest last.
+std::vector<ThresholdPath> threshold_paths();
+const char* path_name(ThresholdPath path);
+
+// One mask per test, allocated here (CV_8UC1, the frame's size). A path the processor lacks is an
+// std::invalid_argument.
 void threshold_colors(const cv::Mat& bgr, const std::vector<ColorTest>& tests, std::vector<cv::Mat>& masks,
-                      bool vectorized = true);
+                      ThresholdPath path = ThresholdPath::best);
 
 class ColorThreshold final : public Node {
  public:

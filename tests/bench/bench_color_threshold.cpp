@@ -4,8 +4,10 @@
 // Bandwidth (bytes of the 640×480 BGR frame per second, bytes_per_second):
 //   BM_Copy         Mat::copyTo of the frame into a preallocated Mat (the memory-bandwidth baseline)
 //   BM_Memcpy       std::memcpy of the same bytes
-//   BM_Threshold    threshold_colors, 4 colours (red, green, blue, yellow), vector path
-//   BM_ThresholdScalar  the same with the scalar reference
+//   BM_Threshold/path:N  threshold_colors, 4 colours (red, green, blue, yellow), by path: 0 the
+//                   scalar reference, 1 the baseline vector width (SSE2), 2 AVX2, 3 AVX-512BW
+//   BM_ThresholdFloor/path:N  the vector paths with 4 tests that have no bound: the kernel's
+//                   fixed work (load, deinterleave, widen, sums, pack, 4 stores)
 //   BM_InRange      cv::inRange, 4 RGB boxes on the same frame (OpenCV's own per-pixel test)
 // Segmentation (ms_per_frame, cv::setNumThreads(1) and one graph thread, 64 frames per run):
 //   BM_SegmentGraph  bench.frames → color.threshold (4 colours) → blob.extract (min_size 20,
@@ -105,18 +107,27 @@ void BM_Memcpy(benchmark::State& state) {
   state.SetBytesProcessed(state.iterations() * kFrameBytes);
 }
 
-// Arg: 1 vector path, 0 scalar reference.
-void BM_Threshold(benchmark::State& state) {
-  const auto t = tests();
+// Arg: the path (ops::ThresholdPath: 0 scalar reference, 1 baseline vector width = SSE2, 2 AVX2,
+// 3 AVX-512BW); only the paths this processor runs are registered.
+void run_threshold(benchmark::State& state, const std::vector<ops::ColorTest>& t) {
+  const auto path = static_cast<ops::ThresholdPath>(state.range(0));
+  state.SetLabel(ops::path_name(path));
   std::vector<cv::Mat> masks;
   int64_t k = 0;
   for (auto _ : state) {
-    ops::threshold_colors(frames()[static_cast<size_t>(k++ % kDistinctFrames)], t, masks, state.range(0) != 0);
+    ops::threshold_colors(frames()[static_cast<size_t>(k++ % kDistinctFrames)], t, masks, path);
     benchmark::DoNotOptimize(masks[0].data);
     benchmark::ClobberMemory();
   }
   state.SetBytesProcessed(state.iterations() * kFrameBytes);
 }
+
+void BM_Threshold(benchmark::State& state) { run_threshold(state, tests()); }
+
+// The kernel's fixed work with 4 tests that have no bound at all (every pixel passes): loading and
+// deinterleaving the frame, widening, S, S − R, S − G, packing and storing 4 masks. What the
+// per-pixel tests add is BM_Threshold minus this; the bandwidth target is measured against BM_Copy.
+void BM_ThresholdFloor(benchmark::State& state) { run_threshold(state, std::vector<ops::ColorTest>(4)); }
 
 void BM_InRange(benchmark::State& state) {
   const cv::Scalar lo[] = {{0, 0, 120}, {0, 100, 0}, {120, 0, 0}, {0, 140, 140}};
@@ -340,7 +351,14 @@ void BM_MaskRuns(benchmark::State& state) {
 
 BENCHMARK(BM_Copy);
 BENCHMARK(BM_Memcpy);
-BENCHMARK(BM_Threshold)->ArgName("vector")->Arg(1)->Arg(0);
+void vector_paths(benchmark::internal::Benchmark* b) {
+  for (const auto p : ops::threshold_paths()) b->Arg(static_cast<int64_t>(p));
+}
+BENCHMARK(BM_Threshold)->ArgName("path")->Apply(vector_paths);
+BENCHMARK(BM_ThresholdFloor)->ArgName("path")->Apply([](benchmark::internal::Benchmark* b) {
+  for (const auto p : ops::threshold_paths())
+    if (p != ops::ThresholdPath::scalar) b->Arg(static_cast<int64_t>(p));
+});
 BENCHMARK(BM_InRange);
 BENCHMARK(BM_SegmentGraph)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SegmentLabelsOnly)->UseRealTime()->Unit(benchmark::kMillisecond);

@@ -4,10 +4,13 @@
 // R+G+B = 0, saturated pixels, widths that are no multiple of the vector width, ROIs); the
 // integer test means the fractions it stands for.
 
+#include <algorithm>
 #include <fstream>
+#include <iostream>
 #include <random>
 
 #include <opencv2/core.hpp>
+#include <opencv2/core/utility.hpp>
 
 #include "operator_test_support.hpp"
 #include "operators/color/threshold.hpp"
@@ -25,10 +28,10 @@ struct Swatch {
 };
 // Representative pixels: the simulator's named colours where it has them (hw/sim/scenario.cpp).
 const Swatch kSwatches[] = {
-    {"red", 210, 30, 30},        {"green", 40, 170, 60},      {"blue", 35, 70, 200},
-    {"yellow", 235, 210, 40},    {"brown", 90, 60, 35},      {"orange", 240, 130, 30},
-    {"pink", 240, 150, 170},     {"lightgreen", 150, 230, 140}, {"white", 235, 235, 235},
-    {"black", 25, 25, 25},       {"lightorange", 250, 190, 120}, {"turquoise", 40, 190, 200},
+    {"red", 210, 30, 30},         {"green", 40, 170, 60},         {"blue", 35, 70, 200},
+    {"yellow", 235, 210, 40},     {"brown", 90, 60, 35},          {"orange", 240, 130, 30},
+    {"pink", 240, 150, 170},      {"lightgreen", 150, 230, 140},  {"white", 235, 235, 235},
+    {"black", 25, 25, 25},        {"lightorange", 250, 190, 120}, {"turquoise", 40, 190, 200},
     {"lightblue", 110, 150, 220},
 };
 
@@ -131,7 +134,8 @@ std::vector<ColorTest> random_tests(std::mt19937& rng) {
       t.lo[k] = static_cast<uint8_t>(std::min(a, b)), t.hi[k] = static_cast<uint8_t>(std::max(a, b));
     }
     int a = sum(rng), b = sum(rng);
-    t.s_lo = static_cast<uint16_t>(i % 3 ? std::min(a, b) : 0), t.s_hi = static_cast<uint16_t>(i % 5 ? std::max(a, b) : 765);
+    t.s_lo = static_cast<uint16_t>(i % 3 ? std::min(a, b) : 0),
+    t.s_hi = static_cast<uint16_t>(i % 5 ? std::max(a, b) : 765);
     tests.push_back(t);
   }
   return tests;
@@ -142,19 +146,41 @@ cv::Mat random_frame(std::mt19937& rng, int w, int h) {
   cv::RNG cvrng(rng());
   cvrng.fill(f, cv::RNG::UNIFORM, 0, 256);
   // Edge pixels sprinkled in: black, saturated, grey, pure primaries.
-  const cv::Vec3b edges[] = {{0, 0, 0}, {255, 255, 255}, {1, 1, 1}, {0, 0, 255}, {0, 255, 0}, {255, 0, 0}, {85, 85, 85}};
+  const cv::Vec3b edges[] = {{0, 0, 0},   {255, 255, 255}, {1, 1, 1},   {0, 0, 255},
+                             {0, 255, 0}, {255, 0, 0},     {85, 85, 85}};
   std::uniform_int_distribution<int> xs(0, w - 1), ys(0, h - 1);
   for (int i = 0; i < w * h / 8; ++i) f.at<cv::Vec3b>(ys(rng), xs(rng)) = edges[i % 7];
   return f;
 }
 
+// Every vector path this processor runs (the baseline width, AVX2, AVX-512BW) against the scalar
+// reference, and the default path too.
 void expect_same(const cv::Mat& frame, const std::vector<ColorTest>& tests, const std::string& what) {
   std::vector<cv::Mat> vec, ref;
-  ops::threshold_colors(frame, tests, vec, true);
-  ops::threshold_colors(frame, tests, ref, false);
-  ASSERT_EQ(vec.size(), tests.size());
-  for (size_t c = 0; c < tests.size(); ++c)
-    ASSERT_EQ(cv::norm(vec[c], ref[c], cv::NORM_INF), 0) << what << ", test " << c;
+  ops::threshold_colors(frame, tests, ref, ops::ThresholdPath::scalar);
+  auto paths = ops::threshold_paths();
+  paths.push_back(ops::ThresholdPath::best);
+  for (const auto path : paths) {
+    ops::threshold_colors(frame, tests, vec, path);
+    ASSERT_EQ(vec.size(), tests.size());
+    for (size_t c = 0; c < tests.size(); ++c)
+      ASSERT_EQ(cv::norm(vec[c], ref[c], cv::NORM_INF), 0)
+          << what << ", path " << ops::path_name(path) << ", test " << c;
+  }
+}
+
+TEST(ColorThreshold, ListsThePathsThisProcessorRuns) {
+  const auto paths = ops::threshold_paths();
+  ASSERT_FALSE(paths.empty());
+  EXPECT_EQ(paths.front(), ops::ThresholdPath::scalar);
+  for (const auto p : paths) std::cout << "[ info ] threshold path " << ops::path_name(p) << "\n";
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+  // The wider units are built on x86-64 (CMakeLists.txt): a processor with the instructions runs them.
+  auto listed = [&](ops::ThresholdPath p) { return std::find(paths.begin(), paths.end(), p) != paths.end(); };
+  EXPECT_TRUE(listed(ops::ThresholdPath::baseline));
+  EXPECT_EQ(listed(ops::ThresholdPath::avx2), cv::checkHardwareSupport(CV_CPU_AVX2));
+  EXPECT_EQ(listed(ops::ThresholdPath::avx512), cv::checkHardwareSupport(CV_CPU_AVX512_SKX));
+#endif
 }
 
 TEST(ColorThreshold, VectorPathEqualsScalarReference) {
@@ -173,6 +199,53 @@ TEST(ColorThreshold, VectorPathEqualsScalarReference) {
   expect_same(row_of(all), tests, "colour cube");
 }
 
+// Bounds placed on the pixels themselves: for each pixel an NCC test whose r and g bounds are
+// ⌊65536·R/S⌋, ⌈65536·R/S⌉ and one step beyond, an intensity bound at S and S ± 1, and an RGB box
+// at the channel values and one off, so every path meets ties (65536·R = k·S) and misses by one.
+TEST(ColorThreshold, EveryPathAgreesAtTheBounds) {
+  std::mt19937 rng(8);
+  const cv::Mat frame = random_frame(rng, 331, 7);  // a width no vector divides
+  std::uniform_int_distribution<int> xs(0, frame.cols - 1), ys(0, frame.rows - 1), pick(0, 3);
+  std::vector<ColorTest> tests;
+  for (int i = 0; i < 48; ++i) {
+    const cv::Vec3b p = frame.at<cv::Vec3b>(ys(rng), xs(rng));
+    const uint32_t R = p[2], G = p[1], B = p[0], S = R + G + B;
+    auto near = [&](uint32_t c) -> uint32_t {
+      if (S == 0) return 0;
+      const uint32_t fl = 65536 * c / S, ce = (65536 * c + S - 1) / S;
+      const uint32_t options[] = {fl, ce, fl > 0 ? fl - 1 : 0, std::min<uint32_t>(ce + 1, 65536)};
+      return options[pick(rng)];
+    };
+    ColorTest t;
+    t.ncc = i % 3 != 2;
+    if (i % 2) {
+      t.r_lo = near(R), t.g_hi = near(G);
+    } else {
+      t.r_hi = near(R), t.g_lo = near(G);
+    }
+    const int ds[] = {-1, 0, 1, 0};
+    const auto at = [&](int v, int lo, int hi) { return static_cast<uint16_t>(std::clamp(v + ds[pick(rng)], lo, hi)); };
+    if (i % 4 == 0) t.s_lo = at(static_cast<int>(S), 0, 765);
+    if (i % 4 == 1) t.s_hi = at(static_cast<int>(S), 0, 765);
+    for (int k = 0; k < 3; ++k) {
+      t.lo[k] = static_cast<uint8_t>(at(p[2 - k], 0, 255) - (i % 5 == 0 ? 0 : std::min<int>(p[2 - k], 3)));
+      t.hi[k] = static_cast<uint8_t>(std::max<int>(t.lo[k], at(p[2 - k], 0, 255)));
+    }
+    tests.push_back(t);
+  }
+  expect_same(frame, tests, "bounds at the pixels");
+  // The reference on r = 1/3 against the bound 21846/65536 (just above a third):
+  // 65536·R ≥ 21846·S fails (65536 < 65538), r ≤ 21846/65536 passes.
+  ColorTest lo, hi;
+  lo.r_lo = 21846, hi.r_hi = 21846;
+  std::vector<cv::Mat> m;
+  ops::threshold_colors(row_of({bgr(1, 1, 1), bgr(85, 85, 85)}), {lo, hi}, m, ops::ThresholdPath::scalar);
+  EXPECT_EQ(m[0].at<uchar>(0, 0), 0);
+  EXPECT_EQ(m[1].at<uchar>(0, 0), 255);
+  EXPECT_EQ(m[0].at<uchar>(0, 1), 0);
+  EXPECT_EQ(m[1].at<uchar>(0, 1), 255);
+}
+
 TEST(ColorThreshold, IntegerTestMeansTheFractions) {
   // The scalar reference against r = R/S, g = G/S in floating point, away from the 1/65536 grid.
   ColorTable table;
@@ -182,7 +255,7 @@ TEST(ColorThreshold, IntegerTestMeansTheFractions) {
   for (const auto& rule : table.colors) {
     if (rule.space != ColorRule::Space::ncc) continue;
     std::vector<cv::Mat> masks;
-    ops::threshold_colors(frame, {ops::compile_color(rule)}, masks, false);
+    ops::threshold_colors(frame, {ops::compile_color(rule)}, masks, ops::ThresholdPath::scalar);
     for (int y = 0; y < frame.rows; ++y)
       for (int x = 0; x < frame.cols; ++x) {
         const cv::Vec3b p = frame.at<cv::Vec3b>(y, x);
