@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <tuple>
 
 #include <opencv2/imgproc.hpp>
 
+#include "operators/blob/run_components.hpp"
 #include "robot/camera_geometry.hpp"
 
 namespace fovea::ops {
@@ -16,11 +18,7 @@ namespace {
 // The stable order of the header, without the centroid (known only after the moment pass).
 auto coarse_key(const Blob& b) { return std::make_tuple(-b.size, b.bbox[1], b.bbox[0], b.bbox[2], b.bbox[3]); }
 
-struct Moments {
-  int64_t sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
-};
-
-void set_shape(Blob& b, const Moments& m) {
+void set_shape(Blob& b, const RunComponent& m) {
   const double n = b.size, cx = static_cast<double>(m.sx) / n, cy = static_cast<double>(m.sy) / n;
   b.centroid = {cx, cy};
   // Central moments of unit-square pixels: each pixel adds 1/12 to the variances.
@@ -35,19 +33,43 @@ void set_shape(Blob& b, const Moments& m) {
   b.fill = static_cast<double>(b.bbox[2]) * b.bbox[3] / n;
 }
 
-// The blobs of one mask that pass the size filters (at most `max_blobs` plus ties).
+// A blob's outline from its runs: per row its leftmost and rightmost pixel (the convex hull of
+// its pixels, as unit squares, is the hull of those pixels' outer corners), per column its lowest
+// pixel (where it stands).
+struct Outline {
+  std::array<int, 4> box{};  // x, y, w, h
+  std::vector<int> left, right, bottom;
+  explicit Outline(const std::array<int, 4>& b)
+      : box(b), left(static_cast<size_t>(b[3]), std::numeric_limits<int>::max()),
+        right(static_cast<size_t>(b[3]), std::numeric_limits<int>::min()), bottom(static_cast<size_t>(b[2]), -1) {}
+  void add(const ComponentRun& r) {
+    const auto row = static_cast<size_t>(r.y - box[1]);
+    left[row] = std::min(left[row], r.s), right[row] = std::max(right[row], r.e - 1);
+    for (int x = r.s; x < r.e; ++x) bottom[static_cast<size_t>(x - box[0])] = r.y;  // rows come in order
+  }
+  double hull_area() const {
+    std::vector<cv::Point> corners;
+    corners.reserve(4 * left.size());
+    for (size_t r = 0; r < left.size(); ++r) {
+      if (right[r] < left[r]) continue;
+      const int y = box[1] + static_cast<int>(r);
+      corners.insert(corners.end(), {{left[r], y}, {right[r] + 1, y}, {left[r], y + 1}, {right[r] + 1, y + 1}});
+    }
+    std::vector<cv::Point> hull;
+    cv::convexHull(corners, hull);
+    return cv::contourArea(hull);
+  }
+};
+
 // Whether another mask touches the blob's foot: in how many of its columns a pixel of another
 // mask lies within `rows` rows under the blob's lowest pixel of that column. Something of another
-// colour stands in front of the foot when that holds for kFootCover of the blob's width.
-constexpr int kFootCover = 3;  // 1/3
-bool foot_hidden(const Masks& masks, size_t own, const cv::Mat& labels, int label, const std::array<int, 4>& box,
-                 int rows) {
-  const int x0 = box[0], x1 = box[0] + box[2], y0 = box[1], y1 = box[1] + box[3];
+// colour stands in front of the foot when that holds for a third of the blob's width.
+constexpr int kFootCover = 3;
+bool foot_hidden(const Masks& masks, size_t own, const Outline& outline, int rows) {
   int hit = 0;
-  for (int x = x0; x < x1; ++x) {
-    int bottom = y1 - 1;
-    while (bottom >= y0 && labels.at<int>(bottom, x) != label) --bottom;
-    if (bottom < y0) continue;
+  for (size_t c = 0; c < outline.bottom.size(); ++c) {
+    const int x = outline.box[0] + static_cast<int>(c), bottom = outline.bottom[c];
+    if (bottom < 0) continue;
     bool covered = false;
     for (size_t i = 0; i < masks.size() && !covered; ++i) {
       const cv::Mat& o = masks[i].mask;
@@ -57,66 +79,66 @@ bool foot_hidden(const Masks& masks, size_t own, const cv::Mat& labels, int labe
     }
     hit += covered;
   }
-  return hit > 0 && kFootCover * hit >= box[2];
+  return hit > 0 && kFootCover * hit >= outline.box[2];
 }
 
-void mask_blobs(const Masks& masks, size_t index, const BlobLimits& limits, Blobs& out) {
+// Scratch of one extract_blobs call, reused for every mask.
+struct Scratch {
+  std::vector<RunComponent> components;
+  std::vector<ComponentRun> runs;
+  std::vector<size_t> first;  // runs of component c: order[first[c] .. first[c + 1])
+  std::vector<size_t> order;
+};
+
+// The runs of every component, grouped (a counting sort by component; rows stay in order).
+void group_runs(Scratch& s) {
+  s.first.assign(s.components.size() + 1, 0);
+  for (const auto& r : s.runs) ++s.first[static_cast<size_t>(r.component) + 1];
+  for (size_t c = 0; c < s.components.size(); ++c) s.first[c + 1] += s.first[c];
+  s.order.resize(s.runs.size());
+  std::vector<size_t> next(s.first.begin(), s.first.end() - 1);
+  for (size_t i = 0; i < s.runs.size(); ++i) s.order[next[static_cast<size_t>(s.runs[i].component)]++] = i;
+}
+
+Outline outline_of(const Scratch& s, size_t component, const std::array<int, 4>& box) {
+  Outline o(box);
+  for (size_t k = s.first[component]; k < s.first[component + 1]; ++k) o.add(s.runs[s.order[k]]);
+  return o;
+}
+
+// The blobs of one mask that pass the filters (at most `max_blobs` plus ties), with their shapes.
+void mask_blobs(const Masks& masks, size_t index, const BlobLimits& limits, Scratch& scratch, Blobs& out) {
   const NamedMask& m = masks[index];
   if (m.mask.empty()) return;
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(m.mask, labels, stats, centroids, limits.connectivity, CV_32S);
-  std::vector<std::pair<Blob, int>> kept;  // blob, label
-  for (int l = 1; l < n; ++l) {
-    const int* s = stats.ptr<int>(l);
-    const int area = s[cv::CC_STAT_AREA];
+  run_components(m.mask, limits.connectivity, scratch.components, &scratch.runs);
+  group_runs(scratch);
+  std::vector<std::pair<Blob, size_t>> kept;  // blob, component
+  for (size_t ci = 0; ci < scratch.components.size(); ++ci) {
+    const RunComponent& c = scratch.components[ci];
+    const auto area = static_cast<int>(c.n);
     if (area < limits.min_size || (limits.max_size > 0 && area > limits.max_size)) continue;
+    const std::array<int, 4> box{c.x0, c.y0, c.x1 - c.x0, c.y1 - c.y0};
     const int e = limits.edge_margin;
-    if (e > 0 && (s[cv::CC_STAT_LEFT] < e || s[cv::CC_STAT_TOP] < e ||
-                  s[cv::CC_STAT_LEFT] + s[cv::CC_STAT_WIDTH] > m.mask.cols - e ||
-                  s[cv::CC_STAT_TOP] + s[cv::CC_STAT_HEIGHT] > m.mask.rows - e))
+    if (e > 0 && (c.x0 < e || c.y0 < e || c.x1 > m.mask.cols - e || c.y1 > m.mask.rows - e))
       continue;  // cut by the image border: not the object's shape
-    if (limits.foot_rows > 0 &&
-        foot_hidden(masks, index, labels, l,
-                    {s[cv::CC_STAT_LEFT], s[cv::CC_STAT_TOP], s[cv::CC_STAT_WIDTH], s[cv::CC_STAT_HEIGHT]},
-                    limits.foot_rows))
+    if (limits.foot_rows > 0 && foot_hidden(masks, index, outline_of(scratch, ci, box), limits.foot_rows))
       continue;  // behind something of another colour: its foot is hidden
     Blob b;
-    b.bbox = {s[cv::CC_STAT_LEFT], s[cv::CC_STAT_TOP], s[cv::CC_STAT_WIDTH], s[cv::CC_STAT_HEIGHT]};
+    b.bbox = box;
     b.size = area;
     b.color = m.name;
-    kept.emplace_back(std::move(b), l);
+    kept.emplace_back(std::move(b), ci);
   }
   std::sort(kept.begin(), kept.end(),
             [](const auto& a, const auto& b) { return coarse_key(a.first) < coarse_key(b.first); });
   if (limits.max_blobs > 0 && kept.size() > static_cast<size_t>(limits.max_blobs)) {
-    size_t end = static_cast<size_t>(limits.max_blobs);  // keep ties with the last one: no label order leaks
+    size_t end = static_cast<size_t>(limits.max_blobs);  // keep ties with the last one: no scan order leaks
     while (end < kept.size() && coarse_key(kept[end].first) == coarse_key(kept[end - 1].first)) ++end;
     kept.resize(end);
   }
-  if (kept.empty()) return;
-  // One pass over the box the kept blobs span, moments per kept label.
-  std::vector<int> slot(static_cast<size_t>(n), -1);
-  int x0 = labels.cols, x1 = 0, y0 = labels.rows, y1 = 0;
-  for (size_t i = 0; i < kept.size(); ++i) {
-    const auto& box = kept[i].first.bbox;
-    slot[static_cast<size_t>(kept[i].second)] = static_cast<int>(i);
-    x0 = std::min(x0, box[0]), x1 = std::max(x1, box[0] + box[2]);
-    y0 = std::min(y0, box[1]), y1 = std::max(y1, box[1] + box[3]);
-  }
-  std::vector<Moments> acc(kept.size());
-  for (int y = y0; y < y1; ++y) {
-    const int* row = labels.ptr<int>(y);
-    for (int x = x0; x < x1; ++x) {
-      if (row[x] == 0) continue;
-      const int s = slot[static_cast<size_t>(row[x])];
-      if (s < 0) continue;
-      Moments& a = acc[static_cast<size_t>(s)];
-      a.sx += x, a.sy += y, a.sxx += int64_t{x} * x, a.sxy += int64_t{x} * y, a.syy += int64_t{y} * y;
-    }
-  }
-  for (size_t i = 0; i < kept.size(); ++i) {
-    set_shape(kept[i].first, acc[i]);
-    out.push_back(std::move(kept[i].first));
+  for (auto& [blob, ci] : kept) {
+    set_shape(blob, scratch.components[ci]);
+    out.push_back(std::move(blob));
   }
 }
 
@@ -125,8 +147,9 @@ void mask_blobs(const Masks& masks, size_t index, const BlobLimits& limits, Blob
 Blobs extract_blobs(const Masks& masks, const BlobLimits& limits) {
   Blobs out;
   std::vector<size_t> mask_of;
+  Scratch scratch;  // one set of buffers for every mask
   for (size_t i = 0; i < masks.size(); ++i) {
-    mask_blobs(masks, i, limits, out);
+    mask_blobs(masks, i, limits, scratch, out);
     mask_of.resize(out.size(), i);
   }
   std::vector<size_t> order(out.size());

@@ -4,8 +4,10 @@
 // Bandwidth (bytes of the 640×480 BGR frame per second, bytes_per_second):
 //   BM_Copy         Mat::copyTo of the frame into a preallocated Mat (the memory-bandwidth baseline)
 //   BM_Memcpy       std::memcpy of the same bytes
-//   BM_Threshold    threshold_colors, 4 colours (red, green, blue, yellow), vector path
-//   BM_ThresholdScalar  the same with the scalar reference
+//   BM_Threshold/path:N  threshold_colors, 4 colours (red, green, blue, yellow), by path: 0 the
+//                   scalar reference, 1 the baseline vector width (SSE2), 2 AVX2, 3 AVX-512BW
+//   BM_ThresholdFloor/path:N  the vector paths with 4 tests that have no bound: the kernel's
+//                   fixed work (load, deinterleave, widen, sums, pack, 4 stores)
 //   BM_InRange      cv::inRange, 4 RGB boxes on the same frame (OpenCV's own per-pixel test)
 // Segmentation (ms_per_frame, cv::setNumThreads(1) and one graph thread, 64 frames per run):
 //   BM_SegmentGraph  bench.frames → color.threshold (4 colours) → blob.extract (min_size 20,
@@ -15,7 +17,12 @@
 //   BM_SegmentLoop   the same work by hand: threshold_colors, then per mask
 //                    connectedComponentsWithStats and cv::moments (binaryImage) of each kept
 //                    component's pixels in its box, the 20 largest over all masks
+//   BM_SegmentLabelsOnly  threshold_colors + connectedComponentsWithStats of each mask
 // Both count blobs and add up their sizes; the run fails if they disagree.
+// Labelling alone (ms_per_frame = the 4 masks of a frame, thresholded beforehand):
+//   BM_MaskLabels/algorithm:A/stats:S  OpenCV's connectedComponents (S = 0) or ...WithStats (1)
+//                   with algorithm A (-1 default = Spaghetti, 1 BBDT, 2 Spaghetti, 3 SAUF)
+//   BM_MaskRuns/connectivity:C  blob.extract's run-based labelling with its moment sums
 
 #include <cstring>
 
@@ -29,6 +36,7 @@
 #include "engine/registry.hpp"
 #include "engine/runtime.hpp"
 #include "operators/blob/extract.hpp"
+#include "operators/blob/run_components.hpp"
 #include "operators/color/threshold.hpp"
 #include "operators/register.hpp"
 #include "tests/bench/bench_support.hpp"
@@ -99,18 +107,27 @@ void BM_Memcpy(benchmark::State& state) {
   state.SetBytesProcessed(state.iterations() * kFrameBytes);
 }
 
-// Arg: 1 vector path, 0 scalar reference.
-void BM_Threshold(benchmark::State& state) {
-  const auto t = tests();
+// Arg: the path (ops::ThresholdPath: 0 scalar reference, 1 baseline vector width = SSE2, 2 AVX2,
+// 3 AVX-512BW); only the paths this processor runs are registered.
+void run_threshold(benchmark::State& state, const std::vector<ops::ColorTest>& t) {
+  const auto path = static_cast<ops::ThresholdPath>(state.range(0));
+  state.SetLabel(ops::path_name(path));
   std::vector<cv::Mat> masks;
   int64_t k = 0;
   for (auto _ : state) {
-    ops::threshold_colors(frames()[static_cast<size_t>(k++ % kDistinctFrames)], t, masks, state.range(0) != 0);
+    ops::threshold_colors(frames()[static_cast<size_t>(k++ % kDistinctFrames)], t, masks, path);
     benchmark::DoNotOptimize(masks[0].data);
     benchmark::ClobberMemory();
   }
   state.SetBytesProcessed(state.iterations() * kFrameBytes);
 }
+
+void BM_Threshold(benchmark::State& state) { run_threshold(state, tests()); }
+
+// The kernel's fixed work with 4 tests that have no bound at all (every pixel passes): loading and
+// deinterleaving the frame, widening, S, S − R, S − G, packing and storing 4 masks. What the
+// per-pixel tests add is BM_Threshold minus this; the bandwidth target is measured against BM_Copy.
+void BM_ThresholdFloor(benchmark::State& state) { run_threshold(state, std::vector<ops::ColorTest>(4)); }
 
 void BM_InRange(benchmark::State& state) {
   const cv::Scalar lo[] = {{0, 0, 120}, {0, 100, 0}, {120, 0, 0}, {0, 140, 140}};
@@ -285,14 +302,74 @@ void BM_SegmentLabelsOnly(benchmark::State& state) {
   state.counters["ms_per_frame"] = per_unit(static_cast<double>(kFrames));
 }
 
+// ---- labelling alone, on the 4 masks of each frame (thresholded once, outside the timing) ----
+
+const std::vector<cv::Mat>& frame_masks() {
+  static const std::vector<cv::Mat> all = [] {
+    std::vector<cv::Mat> out, masks;
+    const auto t = tests();
+    for (const auto& f : frames()) {
+      ops::threshold_colors(f, t, masks);
+      for (const auto& m : masks) out.push_back(m.clone());
+    }
+    return out;
+  }();
+  return all;
+}
+
+// OpenCV's labelling of each mask. Args: algorithm (cv::ConnectedComponentsAlgorithmsTypes:
+// -1 default, 1 Grana = BBDT, 2 Bolelli = Spaghetti, 3 SAUF = Wu), stats (0 labels only, 1 with
+// stats). Counter: components per frame (4 masks).
+void BM_MaskLabels(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const auto algorithm = static_cast<int>(state.range(0));
+  const bool with_stats = state.range(1) != 0;
+  cv::Mat labels, stats, centroids;
+  int64_t n = 0;
+  for (auto _ : state)
+    for (const auto& m : frame_masks())
+      n += with_stats ? cv::connectedComponentsWithStats(m, labels, stats, centroids, 8, CV_32S, algorithm) - 1
+                      : cv::connectedComponents(m, labels, 8, CV_32S, algorithm) - 1;
+  state.counters["ms_per_frame"] = per_unit(static_cast<double>(kDistinctFrames));
+  state.counters["components_per_frame"] =
+      static_cast<double>(n) / static_cast<double>(state.iterations()) / kDistinctFrames;
+}
+
+// blob.extract's run-based labelling of the same masks, moment sums included.
+void BM_MaskRuns(benchmark::State& state) {
+  std::vector<ops::RunComponent> components;
+  int64_t n = 0;
+  for (auto _ : state)
+    for (const auto& m : frame_masks()) {
+      ops::run_components(m, static_cast<int>(state.range(0)), components);
+      n += static_cast<int64_t>(components.size());
+    }
+  state.counters["ms_per_frame"] = per_unit(static_cast<double>(kDistinctFrames));
+  state.counters["components_per_frame"] =
+      static_cast<double>(n) / static_cast<double>(state.iterations()) / kDistinctFrames;
+}
+
 BENCHMARK(BM_Copy);
 BENCHMARK(BM_Memcpy);
-BENCHMARK(BM_Threshold)->ArgName("vector")->Arg(1)->Arg(0);
+void vector_paths(benchmark::internal::Benchmark* b) {
+  for (const auto p : ops::threshold_paths()) b->Arg(static_cast<int64_t>(p));
+}
+BENCHMARK(BM_Threshold)->ArgName("path")->Apply(vector_paths);
+BENCHMARK(BM_ThresholdFloor)->ArgName("path")->Apply([](benchmark::internal::Benchmark* b) {
+  for (const auto p : ops::threshold_paths())
+    if (p != ops::ThresholdPath::scalar) b->Arg(static_cast<int64_t>(p));
+});
 BENCHMARK(BM_InRange);
 BENCHMARK(BM_SegmentGraph)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SegmentLabelsOnly)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SegmentDirect)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SegmentLoop)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MaskLabels)
+    ->ArgNames({"algorithm", "stats"})
+    ->ArgsProduct({{-1, 1, 2, 3}, {0, 1}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MaskRuns)->ArgName("connectivity")->Arg(8)->Arg(4)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace fovea::bench
