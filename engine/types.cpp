@@ -21,6 +21,7 @@ json to_json(const Blob& b) {
             {"eccentricity", b.eccentricity}, {"theta", b.theta}, {"fill", b.fill},
             {"color", b.color}};
   if (b.realsize) j["realsize"] = *b.realsize;
+  if (b.solidity) j["solidity"] = *b.solidity;
   return j;
 }
 

@@ -47,6 +47,7 @@ struct Blob {
   double fill = 1;                  // bounding-box area / size, >= 1
   std::string color;
   std::optional<double> realsize;   // m², when the frame has a pose and intrinsics
+  std::optional<double> solidity;   // size / convex hull area of its pixels, <= 1 (blob.extract)
 };
 using Blobs = std::vector<Blob>;
 json to_json(const Blob& b);

@@ -138,6 +138,7 @@ void mask_blobs(const Masks& masks, size_t index, const BlobLimits& limits, Scra
   }
   for (auto& [blob, ci] : kept) {
     set_shape(blob, scratch.components[ci]);
+    blob.solidity = blob.size / outline_of(scratch, ci, blob.bbox).hull_area();
     out.push_back(std::move(blob));
   }
 }
@@ -168,7 +169,7 @@ Blobs extract_blobs(const Masks& masks, const BlobLimits& limits) {
 }
 
 NodeSpec BlobExtract::spec() {
-  return SpecBuilder("blob.extract", "Connected regions of masks with size, bbox, centroid, eccentricity, theta, fill.")
+  return SpecBuilder("blob.extract", "Connected regions of masks with size, bbox, centroid, eccentricity, theta, fill, solidity.")
       .input(kMasks, "masks", InputMode::trigger, "named 0/255 masks")
       .output(kBlobs, "blobs", "blobs of every mask, largest first")
       .integer("min_size", 20, 1, {}, "smallest blob kept (pixels)", true)

@@ -33,6 +33,10 @@
 // * theta = ½·atan2(2μ11, μ20 − μ02) ∈ (−π/2, π/2]: the major axis' angle from the image x axis,
 //   positive towards +y (clockwise on screen); 0 for round blobs;
 // * fill = w·h / N (≥ 1; 4/π for a disc); color = the mask's name;
+// * solidity = N / area of the convex hull of the pixels taken as unit squares (≤ 1; 1 for a
+//   rectangle, ≈ 1 for a disc), beyond the paper: two objects of one colour that overlap in the
+//   image give one blob with notches where their outlines meet, which the classifier must not
+//   take for one larger object (two trashcans side by side are not a balloon);
 // * realsize (m²) = N · pixel_area_at(d): the area the blob covers on a plane facing the camera at
 //   the depth d of the floor point seen by the blob's bottom-centre pixel (where an object resting
 //   on the floor touches it). Absent without a robot, without a tilt in the frame's pose, or when

@@ -13,7 +13,7 @@ const std::vector<std::pair<const char*, Feature>>& feature_names() {
   static const std::vector<std::pair<const char*, Feature>> names{
       {"size", Feature::size},   {"realsize", Feature::realsize}, {"eccentricity", Feature::eccentricity},
       {"fill", Feature::fill},   {"theta", Feature::theta},       {"width", Feature::width},
-      {"height", Feature::height}, {"aspect", Feature::aspect}};
+      {"height", Feature::height}, {"aspect", Feature::aspect}, {"solidity", Feature::solidity}};
   return names;
 }
 
@@ -35,6 +35,7 @@ std::optional<double> feature_value(const Blob& b, Feature f) {
     case Feature::aspect:
       if (b.bbox[2] <= 0) return std::nullopt;
       return static_cast<double>(b.bbox[3]) / b.bbox[2];
+    case Feature::solidity: return b.solidity;
   }
   return std::nullopt;
 }
@@ -124,7 +125,7 @@ void read_model(const JsonReader& r, const json& j, const std::string& ptr, Mode
   const json* features = r.field(j, ptr, "features", false);
   if (!features) return;
   const std::string fp = ptr + "/features";
-  if (!r.object(*features, fp, {"size", "realsize", "eccentricity", "fill", "theta", "width", "height", "aspect"}))
+  if (!r.object(*features, fp, {"size", "realsize", "eccentricity", "fill", "theta", "width", "height", "aspect", "solidity"}))
     return;
   if (features->empty()) r.error(fp, "a model must bound at least one feature (colour alone never decides)");
   for (const auto& [name, feature] : feature_names())

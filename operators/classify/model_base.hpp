@@ -22,8 +22,9 @@ namespace fovea {
 inline constexpr const char* kNoType = "notype";
 inline constexpr const char* kNoColor = "nocolor";
 
-// The shape features a model may bound (DESIGN §13 names; width, height and aspect from the bbox).
-enum class Feature { size, realsize, eccentricity, fill, theta, width, height, aspect };
+// The shape features a model may bound (DESIGN §13 names; width, height and aspect from the bbox;
+// solidity from blob.extract, beyond the paper).
+enum class Feature { size, realsize, eccentricity, fill, theta, width, height, aspect, solidity };
 const std::vector<std::pair<const char*, Feature>>& feature_names();
 const char* to_string(Feature f);
 // The feature's value for a blob; nullopt when the blob lacks it (realsize without a pose).

@@ -2,6 +2,7 @@
 // and every malformed base or object list is an error naming the file and the JSON pointer.
 
 #include <numbers>
+#include <optional>
 
 #include "object_test_support.hpp"
 #include "operators/classify/model_base.hpp"
@@ -32,8 +33,8 @@ TEST(ModelBase, TheShippedBaseLoadsWithEveryTypeOfThePaper) {
   ModelBase base;
   Diagnostics d = load_model_base(FOVEA_SOURCE_DIR "/graphs/models/objects.json", base);
   for (const auto& e : d) ADD_FAILURE() << format(e);
-  for (const char* type : {"bottle", "ball", "trashcan", "cylinder", "balloon", "block", "door", "doorplate",
-                           "palette", "table"}) {
+  for (const char* type :
+       {"bottle", "ball", "trashcan", "cylinder", "balloon", "block", "door", "doorplate", "palette", "table"}) {
     const ObjectModel* m = base.find(type);
     ASSERT_NE(m, nullptr) << type;
     EXPECT_FALSE(m->features.empty()) << type;
@@ -46,12 +47,16 @@ TEST(ModelBase, TheShippedBaseLoadsWithEveryTypeOfThePaper) {
 
 // The silhouette of a simulator object seen from tilt -0.35 (about 3.5 m away): pixels from its
 // visible area at that range (540 px focal length), the shape from its outline.
-Blob silhouette(const std::string& color, double realsize, int w, int h, double fill, double theta = 0) {
+// Solid objects' outlines are convex (solidity ≈ 0.97), a bottle's neck makes it less.
+Blob silhouette(const std::string& color, double realsize, int w, int h, double fill, double theta = 0,
+                double solidity = 0.97) {
   const double px_per_m2 = (540 / 3.7) * (540 / 3.7);
-  Blob b = make_blob(color, realsize * px_per_m2, std::max(w, h) / static_cast<double>(std::min(w, h)), {300, 200, w, h});
+  Blob b =
+      make_blob(color, realsize * px_per_m2, std::max(w, h) / static_cast<double>(std::min(w, h)), {300, 200, w, h});
   b.realsize = realsize;
   b.fill = fill;
   b.theta = theta;
+  b.solidity = solidity;
   return b;
 }
 
@@ -61,7 +66,7 @@ TEST(ModelBase, TheShippedBaseNamesEachSimulatorObjectOnce) {
   const double up = std::numbers::pi / 2;
   const std::vector<std::pair<std::string, Blob>> seen{
       {"ball", silhouette("red", 0.035, 32, 32, 1.27)},                // 0.21 m ball
-      {"bottle", silhouette("green", 0.019, 12, 44, 1.25, up)},        // 0.08 x 0.3 m bottle
+      {"bottle", silhouette("green", 0.019, 12, 44, 1.25, up, 0.85)},  // 0.08 x 0.3 m bottle
       {"trashcan", silhouette("blue", 0.22, 51, 90, 1.1, up)},         // 0.35 x 0.6 m, rim darker
       {"cylinder", silhouette("yellow", 0.13, 36, 78, 1.08, up)},      // 0.25 x 0.5 m
       {"block", silhouette("green", 0.1, 50, 52, 1.1)},                // 0.3 m cube
@@ -73,6 +78,20 @@ TEST(ModelBase, TheShippedBaseNamesEachSimulatorObjectOnce) {
     for (const auto& [name, model] : base.models)
       if (model.has_color(blob.color) && model.fits(blob, -0.35)) fits.push_back(name);
     EXPECT_EQ(fits, std::vector<std::string>{type}) << type;
+  }
+}
+
+TEST(ModelBase, TwoObjectsInOneBlobAreNoObject) {
+  ModelBase base;
+  ASSERT_TRUE(load_model_base(FOVEA_SOURCE_DIR "/graphs/models/objects.json", base).empty());
+  const double up = std::numbers::pi / 2;
+  // A trashcan's outline, but with the notches of two overlapping cylinders (solidity 0.9), and
+  // one without solidity (not from blob.extract): the restrictive classifier names neither.
+  for (const std::optional<double> solidity : {std::optional<double>(0.9), std::optional<double>()}) {
+    Blob b = silhouette("blue", 0.22, 51, 90, 1.1, up);
+    b.solidity = solidity;
+    for (const auto& [name, model] : base.models)
+      EXPECT_FALSE(model.has_color(b.color) && model.fits(b, -0.35)) << name;
   }
 }
 
@@ -95,8 +114,8 @@ TEST(ModelBase, AModelFitsOnlyWhenEveryFeatureIsInside) {
   ASSERT_TRUE(read(test_model_base(), base).empty());
   const ObjectModel& ball = *base.find("ball");
   EXPECT_TRUE(ball.fits(make_blob("red", 1400, 1.1), -0.4));
-  EXPECT_FALSE(ball.fits(make_blob("red", 1600, 1.1), -0.4));  // size above 1500
-  EXPECT_TRUE(ball.fits(make_blob("red", 1600, 1.1), -0.2));   // but inside 2000 further away
+  EXPECT_FALSE(ball.fits(make_blob("red", 1600, 1.1), -0.4));   // size above 1500
+  EXPECT_TRUE(ball.fits(make_blob("red", 1600, 1.1), -0.2));    // but inside 2000 further away
   EXPECT_FALSE(ball.fits(make_blob("red", 1400, 1.35), -0.4));  // eccentricity alone fails it
   EXPECT_TRUE(ball.has_color("green"));
   EXPECT_FALSE(base.find("balloon")->has_color("green"));
@@ -161,7 +180,8 @@ TEST(ModelBase, MalformedBasesNameTheJsonPointer) {
 TEST(ModelBase, AFileWithADuplicateKeyOrBadSyntaxIsAnErrorAtItsPlace) {
   ScratchDir dir;
   ModelBase base;
-  auto dup = write_file(dir / "dup.json", R"({"fovea_objects": 1, "colors": ["red"], "colors": ["blue"], "types": {}})");
+  auto dup =
+      write_file(dir / "dup.json", R"({"fovea_objects": 1, "colors": ["red"], "colors": ["blue"], "types": {}})");
   Diagnostics d = load_model_base(dup, base);
   ASSERT_FALSE(d.empty());
   EXPECT_EQ(d[0].file, dup.string());
