@@ -335,6 +335,28 @@ TEST(BlobExtract, RunLabellingEqualsConnectedComponentsAndMoments) {
   expect_same_components(checker, "checkerboard");  // one region for 8, every pixel for 4
 }
 
+TEST(BlobExtract, SolidityIsTheShareOfTheConvexHull) {
+  cv::Mat rect = blank(), l = blank(), disc = blank(), pair = blank();
+  rect(cv::Rect(10, 10, 30, 20)).setTo(255);
+  // An L of 700 pixels: post 10 x 40, arm 40 x 10; its hull (pixel squares) has the corners
+  // (0,0) (40,0) (40,10) (10,40) (0,40) from its top left: area 1150.
+  l(cv::Rect(100, 40, 10, 40)).setTo(255);
+  l(cv::Rect(100, 40, 40, 10)).setTo(255);
+  cv::circle(disc, {60, 60}, 20, 255, cv::FILLED);
+  cv::circle(pair, {60, 60}, 20, 255, cv::FILLED);  // two balls overlapping in the image
+  cv::circle(pair, {90, 70}, 20, 255, cv::FILLED);
+  const auto solidity = [](const cv::Mat& m) {
+    Blobs b = extract({{"red", m}});
+    EXPECT_EQ(b.size(), 1u);
+    return b.empty() || !b[0].solidity ? -1.0 : *b[0].solidity;
+  };
+  EXPECT_DOUBLE_EQ(solidity(rect), 1.0);
+  EXPECT_NEAR(solidity(l), 700.0 / 1150.0, 1e-12);
+  EXPECT_GT(solidity(disc), 0.95);
+  EXPECT_LT(solidity(pair), 0.93);
+  EXPECT_GT(solidity(pair), 0.8);
+}
+
 TEST(BlobExtract, FourConnectivitySplitsDiagonalNeighbours) {
   cv::Mat m = blank(20, 20);
   m(cv::Rect(2, 2, 3, 3)).setTo(255);
