@@ -12,6 +12,18 @@
 //           rebuild (bool, dynamic)  set to true: build the model again from the next frame
 //           bins (int 4..256, default 32)  bins per axis
 //           min_intensity (int 0..255, default 10)  darker pixels (mean of R, G, B) are not counted
+//           surround (number 0..5, default 0)  beyond the paper: > 0 makes the model
+//                  discriminative. The ring around the region out to `surround` times its width
+//                  (height) on each side is the background B; each bin becomes
+//                  P(region | colour) = h_R / (h_R + h_B), h = the bin's count / its area's valid
+//                  pixels (1: only in the region, 0.5: as common around it, 0: only around it;
+//                  empty region bins 0). Colours the person shares with the background nearby
+//                  then count little.
+//           intensity_bins (int 0..64, default 0)  beyond the paper: > 0 adds an intensity axis,
+//                  the mean of R, G, B in this many equal bins (r–g alone cannot tell a black
+//                  coat from a grey street); the model is then (intensity_bins·bins) × bins,
+//                  row i·bins + r, column g (rgi_bin_index), binned by integer arithmetic
+//                  (not calcHist: OpenCV's 3-D backprojection is broken, DESIGN §14)
 // Events:   model.built {kind, region, bins, pixels, peak}  peak = [r, g] at the fullest bin's centre
 //
 // A histogram keeps every colour of the shirt, so a two-coloured shirt, front or back, is one
@@ -25,6 +37,11 @@
 
 namespace fovea::ops {
 
+// The r–g–I bin of every pixel of a BGR8 image as CV_32S: (i·bins + r)·bins + g with r = ⌊R·bins/S⌋,
+// g = ⌊G·bins/S⌋ (S = B + G + R, both ≤ bins − 1) and i = ⌊S·intensity_bins/768⌋; −1 where
+// S < 3·min_intensity (no meaningful chromaticity). Shared by the model and color.backproject.
+cv::Mat rgi_bin_index(const cv::Mat& bgr, int bins, int intensity_bins, int min_intensity);
+
 class HistogramModel final : public Node {
  public:
   static constexpr In<cv::Mat> kImage{0};
@@ -37,8 +54,13 @@ class HistogramModel final : public Node {
   void process(Context& ctx) override;
 
  private:
+  cv::Mat counts(const cv::Mat& bgr, const cv::Mat& keep, int& pixels) const;
+  cv::Mat discriminative(const cv::Mat& frame, const cv::Rect& region, const cv::Mat& hist, int pixels) const;
+
   StartupRegion startup_;
   int bins_ = 32, min_intensity_ = 10;
+  int intensity_bins_ = 0;
+  double surround_ = 0;
   cv::Mat model_;  // replaced, never written in place: packets already sent share it
 };
 

@@ -36,14 +36,34 @@ NodeSpec ColorBlobTracker::spec() {
       .input(kMasks, "masks", InputMode::trigger, "binary image (color.ncc_model): largest blob", true)
       .input(kImage, "image", InputMode::trigger, "mono8 probability image (color.backproject): mean-shift", true)
       .output(kBlobs, "blobs", "the person as one blob, or an empty list when not found")
+      .output(kPerson, "person", "with `person`: the blob with the person's box moved along (empty otherwise)")
       .text("mask", "", "named mask to use; \"\" = the first")
       .integer("min_pixels", 50, 1, 1e8, "smaller detections count as a miss")
       .integer("lost_frames", 5, 0, 1000, "person.lost after more than this many misses in a row")
       .number("window", 1.5, 1, 10, "probability image: search window = last box scaled by this")
       .integer("iterations", 10, 1, 100, "probability image: mean-shift steps per frame")
       .choice("motion", "none", {"none", "constant_velocity"}, "predict the search window from the last two positions")
+      .number("smoothing", 1, 0, 1, "constant_velocity: weight of the newest displacement in the velocity")
+      .choice("size", "support", {"support", "region"},
+              "probability image: the blob's box is the support's bounding box, or keeps the region's size")
+      .param({"person",
+              ParamType::any_json,
+              json::array(),
+              {},
+              {},
+              {},
+              "the whole person's startup box [x, y, w, h] for the person output ([] = none)",
+              false})
+      .number("occlusion", 0, 0, 1, "a detection with less mass than this × the mean mass is a miss (0 = off)")
       .text("color", "person", "the output blob's color field")
-      .param({"region", ParamType::any_json, json::array(), {}, {}, {}, "probability image: first search window [x, y, w, h] ([] = whole image)", false})
+      .param({"region",
+              ParamType::any_json,
+              json::array(),
+              {},
+              {},
+              {},
+              "probability image: first search window [x, y, w, h] ([] = whole image)",
+              false})
       .event("person.lost", {"missed", "x", "y"}, "missed more than lost_frames frames in a row (x, y: last seen)")
       .event("person.found", {"x", "y", "missed"}, "detected again after person.lost");
 }
@@ -56,7 +76,14 @@ void ColorBlobTracker::configure(const Params& p) {
   window_ = p.get<double>("window");
   iterations_ = p.get<int>("iterations");
   motion_ = p.get<std::string>("motion") == "constant_velocity";
+  smoothing_ = p.get<double>("smoothing");
+  occlusion_ = p.get<double>("occlusion");
+  mean_mass_ = 0;
   start_ = parse_region(p.at("region"), "track.color_blob: region");
+  fixed_size_ = p.get<std::string>("size") == "region";
+  person_ = parse_region(p.at("person"), "track.color_blob: person");
+  if (person_ && !start_) throw ConfigError("track.color_blob: person needs a region");
+  if (fixed_size_ && !start_) throw ConfigError("track.color_blob: size \"region\" needs a region");
   last_.reset();
   velocity_ = {0, 0};
   missed_ = 0;
@@ -86,7 +113,7 @@ cv::Point2d ColorBlobTracker::predicted() const {
   return motion_ ? at + velocity_ * (missed_ + 1) : at;
 }
 
-std::optional<Blob> ColorBlobTracker::mean_shift(const cv::Mat& prob) const {
+std::optional<Blob> ColorBlobTracker::mean_shift(const cv::Mat& prob) {
   const cv::Rect frame(0, 0, prob.cols, prob.rows);
   cv::Rect window;
   if (last_ && !lost_) {
@@ -100,6 +127,12 @@ std::optional<Blob> ColorBlobTracker::mean_shift(const cv::Mat& prob) const {
     auto seed = largest_blob(prob > 0);
     if (!seed) return std::nullopt;
     window = cv::Rect(seed->bbox[0], seed->bbox[1], seed->bbox[2], seed->bbox[3]);
+    if (fixed_size_) {
+      const double w = start_->width * window_, h = start_->height * window_;
+      window =
+          cv::Rect(cvRound(seed->centroid[0] - w / 2), cvRound(seed->centroid[1] - h / 2), cvRound(w), cvRound(h)) &
+          frame;
+    }
   }
   // Mean-shift (cv::meanShift lives in opencv_video, which this library does not link): move the
   // window to the weighted centre of gravity of what it covers until it moves less than a pixel.
@@ -116,24 +149,52 @@ std::optional<Blob> ColorBlobTracker::mean_shift(const cv::Mat& prob) const {
   const cv::Mat in_window = prob(window);
   const int support = cv::countNonZero(in_window);
   if (support < min_pixels_) return std::nullopt;
-  const cv::Rect box = cv::boundingRect(in_window) + window.tl();
+  cv::Rect box = cv::boundingRect(in_window) + window.tl();
+  if (fixed_size_) {
+    // The region's size about the weighted centre of what the converged window covers.
+    const cv::Moments m = cv::moments(in_window, false);
+    const double cx = window.x + m.m10 / m.m00, cy = window.y + m.m01 / m.m00;
+    const cv::Rect fixed(cvRound(cx - start_->width / 2.0), cvRound(cy - start_->height / 2.0), start_->width,
+                         start_->height);
+    box = fixed & frame;
+    if (box.empty() || cv::countNonZero(prob(box)) == 0) return std::nullopt;
+    const cv::Moments bm = cv::moments(prob(box), false);
+    mass_ = bm.m00;
+    if (occlusion_ > 0 && last_ && !lost_ && mass_ < occlusion_ * mean_mass_) return std::nullopt;  // hidden
+    Blob b = blob_from(bm, box, support);
+    b.bbox = {fixed.x, fixed.y, fixed.width, fixed.height};
+    return b;
+  }
   Blob b = blob_from(cv::moments(prob(box), false), box, support);
   return b;
 }
 
 void ColorBlobTracker::detected(Context& ctx, const Blob& b) {
-  if (lost_)
-    ctx.emit("person.found", {{"x", b.centroid[0]}, {"y", b.centroid[1]}, {"missed", missed_}});
+  if (lost_) ctx.emit("person.found", {{"x", b.centroid[0]}, {"y", b.centroid[1]}, {"missed", missed_}});
   if (last_ && !lost_) {
     const double frames = missed_ + 1;
-    velocity_ = {(b.centroid[0] - last_->centroid[0]) / frames, (b.centroid[1] - last_->centroid[1]) / frames};
+    const cv::Point2d measured((b.centroid[0] - last_->centroid[0]) / frames,
+                               (b.centroid[1] - last_->centroid[1]) / frames);
+    velocity_ = smoothing_ * measured + (1 - smoothing_) * velocity_;
   } else {
     velocity_ = {0, 0};
   }
   last_ = b;
   missed_ = 0;
   lost_ = false;
+  mean_mass_ = mean_mass_ > 0 ? 0.9 * mean_mass_ + 0.1 * mass_ : mass_;
   ctx.out(kBlobs, Blobs{b});
+  out_person(ctx, b);
+}
+
+void ColorBlobTracker::out_person(Context& ctx, const Blob& b) const {
+  if (!person_) return ctx.out(kPerson, Blobs{});
+  Blob p = b;
+  const double dx = b.bbox[0] + b.bbox[2] / 2.0 - (start_->x + start_->width / 2.0);
+  const double dy = b.bbox[1] + b.bbox[3] / 2.0 - (start_->y + start_->height / 2.0);
+  p.bbox = {person_->x + static_cast<int>(std::lround(dx)), person_->y + static_cast<int>(std::lround(dy)),
+            person_->width, person_->height};
+  ctx.out(kPerson, Blobs{p});
 }
 
 void ColorBlobTracker::missed(Context& ctx) {
@@ -143,6 +204,18 @@ void ColorBlobTracker::missed(Context& ctx) {
     ctx.emit("person.lost", {{"missed", missed_}, {"x", last_->centroid[0]}, {"y", last_->centroid[1]}});
   }
   ctx.out(kBlobs, Blobs{});
+  if (motion_ && last_ && !lost_) {
+    // Coasting: the last blob moved to the prediction.
+    Blob p = *last_;
+    const cv::Point2d c = velocity_ * missed_;  // this frame's prediction
+    p.bbox[0] += static_cast<int>(std::lround(c.x));
+    p.bbox[1] += static_cast<int>(std::lround(c.y));
+    p.centroid = {last_->centroid[0] + c.x, last_->centroid[1] + c.y};
+    p.size = 0;
+    out_person(ctx, p);
+  } else {
+    ctx.out(kPerson, Blobs{});
+  }
 }
 
 void ColorBlobTracker::process(Context& ctx) {

@@ -8,6 +8,11 @@
 //                                             around the last position, as mean-shift (§4.1.2)
 // Outputs:  blobs (blobs)  per frame the person as one blob (bbox, centroid, size, eccentricity,
 //                          theta, fill; color = `color`), or an empty list when not found
+//           person (blobs) with `person` set: the same blob with the bbox of `person` moved as
+//                          the blob's box centre moved from `region`'s (the whole person where
+//                          the colour model is the shirt); in a missed frame with a track and
+//                          motion constant_velocity the predicted box (coasting, size 0);
+//                          empty when lost, or when `person` is not set
 // Params:   mask (string, default "")  which named mask to use; "" = the first
 //           min_pixels (int 1.., default 50)  smaller detections count as a miss
 //           lost_frames (int 0..1000, default 5)  person.lost after more than this many misses
@@ -16,6 +21,22 @@
 //           iterations (int 1..100, default 10)  probability image: mean-shift steps per frame
 //           motion (none|constant_velocity, default none)  predict the search window's centre
 //                  from the last two detections (pixels per frame); the paper has none
+//           smoothing (number 0..1, default 1)  constant_velocity: each detection's velocity
+//                  enters by this weight, velocity ← s·measured + (1 − s)·velocity (1: the last
+//                  displacement alone; less: an exponential average that one jump of the
+//                  window onto a neighbour does not turn)
+//           size (support|region, default support)  probability image: the blob's box is the
+//                  bounding box of the non-zero probability in the converged window
+//                  ("support"; it follows whatever colour the window holds and can grow with
+//                  background of the same colour), or keeps the size of `region` (the startup
+//                  box), centred on the window ("region"; beyond the paper)
+//           person (json [x, y, w, h] or [], default [])  the whole person's box in the startup
+//                  frame, for the `person` output
+//           occlusion (number 0..1, default 0)  probability image: a detection whose probability
+//                  mass (sum over its box) is below this fraction of the running mean of the
+//                  earlier detections' masses is a miss: the person is hidden (a discriminative
+//                  model gives the occluder little) and the window coasts on the prediction
+//                  instead of sliding onto the occluder (0 = off; beyond the paper)
 //           color (string, default "person")  the blob's color field
 //           region (json [x, y, w, h] or [], default [])  probability image: the first search
 //                  window (the startup region the model was built from); [] = search the whole
@@ -41,6 +62,7 @@ class ColorBlobTracker final : public Node {
   static constexpr In<Masks> kMasks{0};
   static constexpr In<cv::Mat> kImage{1};
   static constexpr Out<Blobs> kBlobs{0};
+  static constexpr Out<Blobs> kPerson{1};
   static NodeSpec spec();
 
   void configure(const Params& p) override;
@@ -48,16 +70,20 @@ class ColorBlobTracker final : public Node {
 
  private:
   std::optional<Blob> largest_blob(const cv::Mat& mask) const;
-  std::optional<Blob> mean_shift(const cv::Mat& prob) const;
+  std::optional<Blob> mean_shift(const cv::Mat& prob);
+  void out_person(Context& ctx, const Blob& b) const;
   cv::Point2d predicted() const;
   void detected(Context& ctx, const Blob& b);
   void missed(Context& ctx);
 
   std::string mask_name_, color_;
   int min_pixels_ = 50, lost_frames_ = 5, iterations_ = 10;
-  double window_ = 1.5;
+  double window_ = 1.5, smoothing_ = 1, occlusion_ = 0;
+  double mass_ = 0, mean_mass_ = 0;  // the last detection's probability mass, the running mean
   bool motion_ = false;
-  std::optional<cv::Rect> start_;  // the `region` parameter
+  bool fixed_size_ = false;         // size = region
+  std::optional<cv::Rect> start_;   // the `region` parameter
+  std::optional<cv::Rect> person_;  // the `person` parameter
   // Track state: last detection, its velocity (pixels per frame) and the misses since.
   std::optional<Blob> last_;
   cv::Point2d velocity_{0, 0};

@@ -178,7 +178,8 @@ NodeSpec TrackHausdorff::spec() {
       .input(kMask, "mask", InputMode::trigger, "mono8: edges where it is 0 stay out of the model update", true)
       .output(kBlobs, "blobs", "the person: bbox and centroid of the matched model (empty: no match)")
       .output(kDistance, "distance", "{found, distance (h_K, px), translation, points}")
-      .param({"region", ParamType::any_json, json::array(), {}, {}, {}, "startup region [x, y, w, h] ([] = none)", false})
+      .param(
+          {"region", ParamType::any_json, json::array(), {}, {}, {}, "startup region [x, y, w, h] ([] = none)", false})
       .number("fraction", 0.8, 0.05, 1, "K: rank fraction of the partial Hausdorff distance")
       .number("max_distance", 4, 0.5, 30, "h_K above this (px) is no match", true)
       .number("delta", 2, 0, 30, "eq. 3: edge pixels within delta (px) of the matched model form the new model", true)
@@ -187,6 +188,9 @@ NodeSpec TrackHausdorff::spec() {
       .integer("min_points", 20, 1, 100000, "smallest model that initialises or replaces the last one", true)
       .integer("max_points", 800, 0, 1000000, "model points kept (evenly thinned; 0 = all): bounds the time", true)
       .integer("lost_after", 5, 1, 1000, "frames in a row without a match before person.lost", true)
+      .integer("roi_search", 0, 0, 200, "> 0: search ±this around the roi box's centre (0: the whole roi box)", true)
+      .choice("box", "model", {"model", "region"},
+              "the blob: the matched model's bounding box, or the startup region moved along with it")
       .event("person.lost", {"frames", "x", "y"}, "no match for more than lost_after frames in a row")
       .event("person.found", {"distance", "x", "y"}, "first match after person.lost");
 }
@@ -199,6 +203,7 @@ void TrackHausdorff::read_dynamic(const Params& p) {
   min_points_ = p.get<int>("min_points");
   max_points_ = p.get<int>("max_points");
   lost_after_ = p.get<int>("lost_after");
+  roi_search_ = p.get<int>("roi_search");
 }
 
 void TrackHausdorff::configure(const Params& p) {
@@ -216,6 +221,7 @@ void TrackHausdorff::configure(const Params& p) {
     start_region_ = box;
   }
   fraction_ = p.get<double>("fraction");
+  report_region_ = p.get<std::string>("box") == "region";
   read_dynamic(p);
   model_.clear();
   velocity_ = {0, 0};
@@ -233,6 +239,7 @@ bool TrackHausdorff::initialise(const cv::Mat& edges, const cv::Mat* mask, const
   if (pts.size() < static_cast<size_t>(min_points_)) return false;
   for (auto& p : pts) p += r.tl();
   model_ = thin_out(std::move(pts), static_cast<size_t>(max_points_));
+  box_ = cv::Rect(box[0], box[1], box[2], box[3]);
   velocity_ = {0, 0};
   misses_ = 0;
   lost_ = false;
@@ -244,14 +251,16 @@ std::vector<cv::Point> TrackHausdorff::candidates(const Blobs* roi) const {
   // was last matched, so the prediction is the last translation times the frames since.
   const cv::Point pred = predict_ ? velocity_ * (misses_ + 1) : cv::Point(0, 0);
   if (!roi || roi->empty()) return spiral_translations(pred, search_);
-  // Model centre inside the roi box, nearest to the prediction first.
-  const cv::Rect mb = bounds(model_);
+  // Model centre inside the roi box (or near its centre), nearest to the prediction first.
+  const cv::Rect mb = report_region_ && roi_search_ > 0 ? box_ : bounds(model_);
   const cv::Point c(mb.x + mb.width / 2, mb.y + mb.height / 2);
   const auto& b = roi->front().bbox;
   std::vector<cv::Point> t;
-  for (int y = b[1]; y < b[1] + b[3]; ++y)
+  if (roi_search_ > 0) t = spiral_translations(cv::Point(b[0] + b[2] / 2 - c.x, b[1] + b[3] / 2 - c.y), roi_search_);
+  for (int y = b[1]; roi_search_ == 0 && y < b[1] + b[3]; ++y)
     for (int x = b[0]; x < b[0] + b[2]; ++x) t.emplace_back(x - c.x, y - c.y);
-  std::stable_sort(t.begin(), t.end(), [&](cv::Point a, cv::Point b2) { return (a - pred).dot(a - pred) < (b2 - pred).dot(b2 - pred); });
+  std::stable_sort(t.begin(), t.end(),
+                   [&](cv::Point a, cv::Point b2) { return (a - pred).dot(a - pred) < (b2 - pred).dot(b2 - pred); });
   return t;
 }
 
@@ -264,11 +273,12 @@ void TrackHausdorff::report(Context& ctx, const std::optional<HausdorffMatch>& m
   }
   if (m && !model_.empty()) {
     Blob b;
-    const cv::Rect r = bounds(model_);
+    const cv::Rect r = report_region_ ? box_ : bounds(model_);
     b.bbox = box_of(r);
     double sx = 0, sy = 0;
     for (const auto& p : model_) sx += p.x, sy += p.y;
     b.centroid = {sx / static_cast<double>(model_.size()), sy / static_cast<double>(model_.size())};
+    if (report_region_) b.centroid = {r.x + (r.width - 1) / 2.0, r.y + (r.height - 1) / 2.0};
     b.size = static_cast<double>(model_.size());
     b.fill = static_cast<double>(r.area()) / b.size;
     blobs.push_back(std::move(b));
@@ -308,6 +318,7 @@ void TrackHausdorff::process(Context& ctx) {
     auto next = edge_points_near(matched, *edges, mask, delta_);
     // The blob is where the matched model is; the model follows shape changes (eq. 3).
     model_ = std::move(matched);
+    box_ += m->translation;
     velocity_ = cv::Point(m->translation.x / (misses_ + 1), m->translation.y / (misses_ + 1));  // per frame
     if (lost_) {
       const cv::Rect r = bounds(model_);
@@ -316,7 +327,8 @@ void TrackHausdorff::process(Context& ctx) {
     misses_ = 0;
     lost_ = false;
     report(ctx, m);
-    if (next.size() >= static_cast<size_t>(min_points_)) model_ = thin_out(std::move(next), static_cast<size_t>(max_points_));
+    if (next.size() >= static_cast<size_t>(min_points_))
+      model_ = thin_out(std::move(next), static_cast<size_t>(max_points_));
     return;
   }
   ++misses_;

@@ -14,7 +14,8 @@
 //                                              without bound; also the startup model is taken
 //                                              only where it is non-zero
 // Outputs:  blobs    (blobs)  the person: bbox and centroid of the matched model, size = model
-//                             points; an empty list in a frame without a match
+//                             points (with box = region: the startup box moved along, see
+//                             below); an empty list in a frame without a match
 //           distance (json)   {"found", "distance" (h_K at the best translation, px, or null),
 //                             "translation": [dx, dy], "points": model size}
 // Params:   region       (json [x, y, w, h], default [])  startup region for the first frame
@@ -36,6 +37,17 @@
 //                        grows with the model, and a person at 640×480 gives thousands of edges
 //           lost_after   (int 1..1000, default 5)  frames in a row without a match before
 //                        person.lost
+//           roi_search   (int 0..200, default 0, dynamic)  0: with a roi, every translation that
+//                        puts the model's centre inside the roi box; > 0: the translations
+//                        within ±roi_search of the one that puts the reported box's centre (box
+//                        = region: the moved startup box; else the model's) on the roi box's
+//                        centre — colour says roughly where, the contour refines; nearest to
+//                        the prediction first either way
+//           box          (model|region, default model)  what the blob reports: "model" the
+//                        bounding box and centroid of the matched model's points; "region" the
+//                        startup region moved by every match's translation since (its centre as
+//                        centroid) — the person's box, when the masked model holds only part of
+//                        the outline (a model's box shrinks to its edges; the person's does not)
 // Events:   person.lost  {frames, x, y}: no match for more than lost_after frames in a row
 //           person.found {distance, x, y}: the first match after person.lost
 //
@@ -72,8 +84,8 @@ std::vector<cv::Point> spiral_translations(cv::Point centre, int radius);
 // At most max_points of pts, evenly spaced by index (0 = all).
 std::vector<cv::Point> thin_out(std::vector<cv::Point> pts, size_t max_points);
 // Eq. 3: edge pixels (non-zero in `edges`, and in `mask` when given) within `delta` of a model point.
-std::vector<cv::Point> edge_points_near(const std::vector<cv::Point>& model, const cv::Mat& edges,
-                                        const cv::Mat* mask, double delta);
+std::vector<cv::Point> edge_points_near(const std::vector<cv::Point>& model, const cv::Mat& edges, const cv::Mat* mask,
+                                        double delta);
 
 class TrackHausdorff final : public Node {
  public:
@@ -99,11 +111,13 @@ class TrackHausdorff final : public Node {
 
   std::optional<std::array<int, 4>> start_region_;
   double fraction_ = 0.8, max_distance_ = 4, delta_ = 2;
-  int search_ = 16, min_points_ = 20, max_points_ = 800, lost_after_ = 5;
+  int search_ = 16, min_points_ = 20, max_points_ = 800, lost_after_ = 5, roi_search_ = 0;
   bool predict_ = false;
+  bool report_region_ = false;  // box = region
 
   std::vector<cv::Point> model_;  // edge pixels of the last match, frame coordinates
   cv::Point velocity_{0, 0};      // last translation
+  cv::Rect box_;                  // the startup region moved by the matches since (box = region)
   int misses_ = 0;
   bool lost_ = false;
 };

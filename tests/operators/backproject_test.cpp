@@ -80,3 +80,26 @@ TEST(Backproject, DarkPixelsAndBadModels) {
 
 }  // namespace
 }  // namespace fovea::testing
+
+namespace fovea::testing {
+namespace {
+
+TEST(Backproject, RoiComputesOnlyAroundTheBlob) {
+  const Scene s = shirt_scene();
+  const cv::Mat all = backproject(s);
+  NodeHarness h(builtin_registry(), "color.backproject", {{"roi_scale", 1}, {"roi_margin", 4}});
+  Blob b;
+  b.bbox = {50, 20, 20, 30};  // the shirt's upper left part; window 46..73 × 16..53
+  h.push("roi", Blobs{b});
+  h.push("image", s.frame);
+  h.push("model", s.model);
+  ASSERT_TRUE(h.step()) << h.error();
+  const cv::Mat p = *h.out<cv::Mat>("image");
+  ASSERT_EQ(p.size(), s.frame.size());
+  const cv::Rect window(46, 16, 28, 38);
+  EXPECT_EQ(cv::countNonZero(p != all), cv::countNonZero(all) - cv::countNonZero(all(window)));
+  EXPECT_EQ(cv::countNonZero(p(window) != all(window)), 0);
+}
+
+}  // namespace
+}  // namespace fovea::testing

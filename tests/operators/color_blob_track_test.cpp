@@ -115,7 +115,7 @@ TEST(ColorBlobTracker, MeanShiftFollowsTheTargetBesideALargerDistractor) {
   NodeHarness h = tracker();
   cv::Point target(40, 60);
   cv::Point2d at = step_prob(h, probability(target, false));  // startup: only the person
-  EXPECT_NEAR(at.x, 39.5, 0.01);  // centre of the even-sized squares
+  EXPECT_NEAR(at.x, 39.5, 0.01);                              // centre of the even-sized squares
   EXPECT_NEAR(at.y, 59.5, 0.01);
   for (int i = 0; i < 8; ++i) {
     target += cv::Point(8, 3);  // within the search window of the last position
@@ -158,6 +158,53 @@ TEST(ColorBlobTracker, StartupRegionPicksThePersonBesideALargerRegion) {
   EXPECT_NEAR(at.y, 59.5, 0.01);
   EXPECT_NEAR(step_prob(started, p).x, 39.5, 0.01);  // and keeps it
   EXPECT_THROW(tracker({{"region", {1, 2, 3}}}), std::exception);
+}
+
+
+TEST(ColorBlobTracker, RegionSizeKeepsTheBoxWhereSupportGrowsIt) {
+  // The target sits on a same-colour band: the support's box grows with the band, the region's
+  // size (size = region) stays the startup box's, centred on the target.
+  cv::Mat p = probability({60, 60}, false);
+  p(cv::Rect(0, 56, 200, 8)) = 128;
+  NodeHarness support = tracker({{"region", {48, 48, 24, 24}}});
+  NodeHarness fixed = tracker({{"region", {48, 48, 24, 24}}, {"size", "region"}});
+  for (int i = 0; i < 4; ++i) {
+    step_prob(support, p);
+    step_prob(fixed, p);
+  }
+  EXPECT_GT(blobs_of(support).at(0).bbox[2], 30);
+  EXPECT_EQ(blobs_of(fixed).at(0).bbox[2], 24);
+  EXPECT_EQ(blobs_of(fixed).at(0).bbox[3], 24);
+  EXPECT_NEAR(blobs_of(fixed).at(0).centroid[0], 59.5, 1.0);
+  EXPECT_THROW(tracker({{"size", "region"}}), std::exception);  // region size without a region
+}
+
+
+TEST(ColorBlobTracker, OcclusionCoastsAndThePersonBoxMovesAlong) {
+  // The target moves 6 px per frame; in frames 4 and 5 a weak occluder covers it (mass 1/4 of
+  // the mean): with occlusion 0.5 those are misses, the person output coasts on the prediction,
+  // and the track continues on the target.
+  NodeHarness h = tracker({{"region", {28, 48, 24, 24}},
+                           {"size", "region"},
+                           {"motion", "constant_velocity"},
+                           {"occlusion", 0.5},
+                           {"person", {20, 30, 40, 80}}});
+  for (int i = 0; i < 8; ++i) {
+    const int x = 40 + 6 * i;
+    cv::Mat p = probability({x, 60}, false);
+    if (i == 4 || i == 5) p(cv::Rect(x - 12, 48, 24, 24)) = 40;
+    step_prob(h, p);
+    const Blobs& person = *h.out<Blobs>("person");
+    ASSERT_EQ(person.size(), 1u) << "frame " << i;
+    EXPECT_EQ(blobs_of(h).empty(), i == 4 || i == 5) << "frame " << i;
+    // The person box: the startup box moved as the target moved (x 40 → x), predicted or seen.
+    EXPECT_NEAR(person[0].bbox[0], 20 + 6 * i, 1) << "frame " << i;
+    EXPECT_EQ(person[0].bbox[2], 40);
+    EXPECT_EQ(person[0].bbox[3], 80);
+  }
+  NodeHarness plain = tracker({{"region", {28, 48, 24, 24}}});
+  step_prob(plain, probability({40, 60}, false));
+  EXPECT_TRUE(plain.out<Blobs>("person")->empty());  // no person box set
 }
 
 }  // namespace

@@ -171,9 +171,9 @@ TEST(TrackHausdorff, ModelUpdateKeepsEdgePixelsWithinDeltaOnly) {
   h.push("edges", frame_of(model));
   ASSERT_TRUE(h.step()) << h.error();
   auto next = model;
-  for (int x = 45; x < 100; ++x) next.emplace_back(x, 52);   // 2 px from the bar: joins the model
-  for (int x = 45; x < 100; ++x) next.emplace_back(x, 53);   // 3 px away: does not
-  for (int x = 45; x < 60; ++x) next.emplace_back(x, 120);   // far away: does not
+  for (int x = 45; x < 100; ++x) next.emplace_back(x, 52);  // 2 px from the bar: joins the model
+  for (int x = 45; x < 100; ++x) next.emplace_back(x, 53);  // 3 px away: does not
+  for (int x = 45; x < 60; ++x) next.emplace_back(x, 120);  // far away: does not
   h.push("edges", frame_of(next));
   ASSERT_TRUE(h.step()) << h.error();
   const auto& m = tracker(h).model();
@@ -274,6 +274,33 @@ TEST(TrackHausdorff, RegionInputReinitialisesAndBadParamsAreErrors) {
   EXPECT_EQ(tracker(h).model().size(), model.size());
   EXPECT_ANY_THROW(NodeHarness(builtin_registry(), "track.hausdorff", {{"region", json::array({1, 2, 3})}}));
   EXPECT_ANY_THROW(NodeHarness(builtin_registry(), "track.hausdorff", {{"region", json::array({1, 2, 0, 5})}}));
+}
+
+}  // namespace
+}  // namespace fovea::testing
+
+namespace fovea::testing {
+namespace {
+
+TEST(TrackHausdorff, BoxRegionReportsTheStartupBoxMovedAlong) {
+  // The model is the outline; box = region reports the startup region (larger than the outline)
+  // moved by the match's translation, centred.
+  const std::vector<cv::Point> model = person_shape({90, 80});
+  const cv::Point truth(7, -3);
+  const cv::Rect start(50, 30, 80, 100);
+  NodeHarness h(builtin_registry(), "track.hausdorff",
+                {{"region", {start.x, start.y, start.width, start.height}}, {"box", "region"}, {"search", 10}});
+  h.push("edges", frame_of(model));
+  ASSERT_TRUE(h.step()) << h.error();
+  EXPECT_EQ(h.out<Blobs>("blobs")->at(0).bbox, (std::array<int, 4>{50, 30, 80, 100}));
+  auto moved = model;
+  for (auto& p : moved) p += truth;
+  h.push("edges", frame_of(moved));
+  ASSERT_TRUE(h.step()) << h.error();
+  const Blob& b = h.out<Blobs>("blobs")->at(0);
+  EXPECT_EQ(b.bbox, (std::array<int, 4>{57, 27, 80, 100}));
+  EXPECT_DOUBLE_EQ(b.centroid[0], 57 + 79 / 2.0);
+  EXPECT_DOUBLE_EQ(b.centroid[1], 27 + 99 / 2.0);
 }
 
 }  // namespace

@@ -65,13 +65,13 @@ TEST(PersonMask, LegsAndEveryBlob) {
   cv::Mat sup = support();
   sup(cv::Rect(120, 20, 10, 10)) = 90;
   const Step s = run(h, {blob_at(60, 50, 20, 30), blob_at(120, 20, 10, 10)}, sup);
-  EXPECT_EQ(s.mask.at<uchar>(95, 70), 255);   // legs: the box's width, its height again below
+  EXPECT_EQ(s.mask.at<uchar>(95, 70), 255);  // legs: the box's width, its height again below
   EXPECT_EQ(s.mask.at<uchar>(95, 59), 0);
   EXPECT_EQ(s.mask.at<uchar>(81, 70), 255);
   EXPECT_EQ(s.mask.at<uchar>(25, 125), 255);  // the second blob
   EXPECT_EQ(s.mask.at<uchar>(35, 125), 255);  // and its legs (rows 30..39)
   EXPECT_EQ(s.mask.at<uchar>(41, 125), 0);
-  EXPECT_EQ(s.mask.at<uchar>(49, 70), 0);     // no head
+  EXPECT_EQ(s.mask.at<uchar>(49, 70), 0);  // no head
   EXPECT_EQ(cv::countNonZero(s.mask), 20 * 30 * 2 + 10 * 10 * 2);
 }
 
@@ -89,6 +89,27 @@ TEST(PersonMask, RejectsAColourSupportImage) {
   h.push("support", cv::Mat(kH, kW, CV_8UC3, cv::Scalar(0, 0, 0)));
   EXPECT_FALSE(h.step());
   EXPECT_NE(h.error().find("mono8"), std::string::npos) << h.error();
+}
+
+}  // namespace
+}  // namespace fovea::testing
+
+namespace fovea::testing {
+namespace {
+
+TEST(PersonMask, GateLimitsTheRectanglesAndLegsWidth) {
+  NodeHarness h(builtin_registry(), "track.person_mask",
+                {{"dilate", 0}, {"head_height", 0.5}, {"head_width", 0.5}, {"legs_height", 1}, {"legs_width", 2}});
+  cv::Mat gate(kH, kW, CV_8UC1, cv::Scalar(0));
+  gate(cv::Rect(0, 0, 70, kH)) = 255;  // only the left half of the person moves
+  h.push("gate", gate);
+  const Step s = run(h, {blob_at(60, 50, 20, 30)}, support());
+  EXPECT_EQ(s.mask.at<uchar>(36, 66), 255);  // head, left of x = 70
+  EXPECT_EQ(s.mask.at<uchar>(36, 72), 0);    // head, gated out
+  EXPECT_EQ(s.mask.at<uchar>(65, 75), 255);  // the colour pixels are not gated
+  EXPECT_EQ(s.mask.at<uchar>(95, 52), 255);  // legs: twice the width, x 50..89
+  EXPECT_EQ(s.mask.at<uchar>(95, 49), 0);
+  EXPECT_EQ(s.mask.at<uchar>(95, 75), 0);  // gated out
 }
 
 }  // namespace
