@@ -10,8 +10,9 @@
 #include <opencv2/videoio.hpp>
 
 #include <chrono>
-#include <filesystem>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 
@@ -24,6 +25,15 @@ namespace fovea::cli {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// --trace: one CSV line per scored frame (tracker, track, frame, box, ground truth).
+std::ofstream trace;
+void score_frame(TrackerScore& score, int track, int frame, const Box& box, const Box& truth) {
+  score.add(box, truth);
+  if (trace.is_open())
+    trace << score.name << ',' << track << ',' << frame << ',' << box[0] << ',' << box[1] << ',' << box[2] << ','
+          << box[3] << ',' << truth[0] << ',' << truth[1] << ',' << truth[2] << ',' << truth[3] << '\n';
+}
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 cv::Rect to_rect(const Box& b, cv::Size frame) {
@@ -116,6 +126,7 @@ struct EvalArgs {
   int min_boxes = 40, max_frames = 100, opencv_threads = 1;
   std::vector<std::string> trackers{"camshift", "kcf", "csrt", "own"};
   bool quiet = false;
+  std::string trace;
 };
 
 // One track through the own graph; fills score. Returns false (after printing why) on a graph error.
@@ -147,7 +158,8 @@ bool run_own(const EvalArgs& a, Registry& registry, Feed& feed, const Box& start
     sink.type = "eval.capture";
     sink.file = res.graph.file;
     res.graph.nodes[sink.id] = sink;
-    res.graph.edges.push_back({{a.output.substr(0, dot), a.output.substr(dot + 1)}, {sink.id, "blobs"}, res.graph.file, ""});
+    res.graph.edges.push_back(
+        {{a.output.substr(0, dot), a.output.substr(dot + 1)}, {sink.id, "blobs"}, res.graph.file, ""});
     res.errors = validate_graph(res.graph, registry);
   }
   if (!res.ok()) {
@@ -162,7 +174,8 @@ bool run_own(const EvalArgs& a, Registry& registry, Feed& feed, const Box& start
   if (!rt) return false;
   int errors = 0;
   rt->bus().subscribe({"node.error"}, {}, [&](const Event& e) {
-    if (++errors <= 3) std::cerr << "error: " << e.node << " wave " << e.seq << ": " << e.payload.value("message", "") << "\n";
+    if (++errors <= 3)
+      std::cerr << "error: " << e.node << " wave " << e.seq << ": " << e.payload.value("message", "") << "\n";
   });
   // Time from the end of the startup wave to the end of the run: tracking only, like the baselines.
   Clock::time_point after_init{};
@@ -177,7 +190,7 @@ bool run_own(const EvalArgs& a, Registry& registry, Feed& feed, const Box& start
     if (i < feed.boxes.size() && feed.boxes[i]) last = feed.boxes[i];
     if (i == 0) continue;
     auto gt = t.boxes.find(first + static_cast<int>(i));
-    if (gt != t.boxes.end()) score.add(last.value_or(Box{}), gt->second);
+    if (gt != t.boxes.end()) score_frame(score, t.id, gt->first, last.value_or(Box{}), gt->second);
   }
   return errors == 0;
 }
@@ -208,7 +221,8 @@ class CamShiftTracker {
     cv::calcBackProject(&hsv, 1, channels, hist_, back, ranges);
     back &= mask;
     if (window_.area() <= 1) window_ = cv::Rect(0, 0, frame.cols, frame.rows);  // lost: search everywhere
-    const cv::RotatedRect r = cv::CamShift(back, window_, cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 10, 1));
+    const cv::RotatedRect r =
+        cv::CamShift(back, window_, cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 10, 1));
     return r.boundingRect() & cv::Rect(0, 0, frame.cols, frame.rows);
   }
 
@@ -224,7 +238,8 @@ void run_baseline(const std::string& name, const std::vector<cv::Mat>& frames, c
   cv::Ptr<cv::Tracker> tracker;
   if (name == "camshift") camshift.init(frames.front(), box0);
   else {
-    tracker = name == "kcf" ? cv::Ptr<cv::Tracker>(cv::TrackerKCF::create()) : cv::Ptr<cv::Tracker>(cv::TrackerCSRT::create());
+    tracker = name == "kcf" ? cv::Ptr<cv::Tracker>(cv::TrackerKCF::create())
+                            : cv::Ptr<cv::Tracker>(cv::TrackerCSRT::create());
     tracker->init(frames.front(), box0);
   }
   cv::Rect box = box0;
@@ -238,7 +253,7 @@ void run_baseline(const std::string& name, const std::vector<cv::Mat>& frames, c
     }
     score.seconds += seconds_since(t0);
     auto gt = t.boxes.find(t.first_frame() + static_cast<int>(i));
-    if (gt != t.boxes.end()) score.add(to_box(box), gt->second);
+    if (gt != t.boxes.end()) score_frame(score, t.id, gt->first, to_box(box), gt->second);
   }
 }
 
@@ -265,6 +280,14 @@ int eval_track(EvalArgs a, const GlobalOptions& g) {
     return kUsage;
   }
   const auto tracks = eval_tracks(gt, static_cast<size_t>(a.min_boxes));
+  if (!a.trace.empty()) {
+    trace.open(a.trace);
+    if (!trace) {
+      std::cerr << "fovea eval-track: cannot write " << a.trace << "\n";
+      return kUsage;
+    }
+    trace << "tracker,track,frame,x,y,w,h,gt_x,gt_y,gt_w,gt_h\n";
+  }
   Registry registry = make_registry(g);
   Feed feed;
   registry.add(NodeSpec(FeedSource::spec()), [&feed] { return std::unique_ptr<Node>(new FeedSource(feed)); });
@@ -302,6 +325,7 @@ int eval_track(EvalArgs a, const GlobalOptions& g) {
     }
   }
   for (const auto& s : scores) std::cout << s.line() << "\n";
+  if (trace.is_open()) trace.close();
   return kOk;
 }
 
@@ -323,7 +347,8 @@ void add_eval_track(CLI::App& app, GlobalOptions& g) {
                   "(default: graphs/behaviours/track_person.json)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--source", a->source, "node of the graph replaced by the frames in memory")->capture_default_str();
-  cmd->add_option("--output", a->output, "NODE.PORT (blobs) whose first blob is the tracker's box")->capture_default_str();
+  cmd->add_option("--output", a->output, "NODE.PORT (blobs) whose first blob is the tracker's box")
+      ->capture_default_str();
   a->graph_options.add_to(cmd);
   cmd->add_option("--min-boxes", a->min_boxes, "tracks with fewer ground-truth boxes are skipped")
       ->check(CLI::PositiveNumber)
@@ -338,9 +363,11 @@ void add_eval_track(CLI::App& app, GlobalOptions& g) {
       ->check(CLI::Range(0, 256))
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", a->quiet, "no progress lines on stderr");
-  cmd->footer("Output: one line per tracker, `<tracker>: tracks=N frames=N success=0.xxx centre=0.xxx "
-              "ms_per_frame=x.xx` (DESIGN §13). success: IoU >= 0.5; centre: the box centre inside the "
-              "ground-truth box. ms_per_frame counts tracking only (not decoding, not the startup frame).");
+  cmd->add_option("--trace", a->trace, "CSV file: every scored frame's box and ground-truth box per tracker and track");
+  cmd->footer(
+      "Output: one line per tracker, `<tracker>: tracks=N frames=N success=0.xxx centre=0.xxx "
+      "ms_per_frame=x.xx` (DESIGN §13). success: IoU >= 0.5; centre: the box centre inside the "
+      "ground-truth box. ms_per_frame counts tracking only (not decoding, not the startup frame).");
   cmd->callback([a, &g] { throw ExitWith{eval_track(*a, g)}; });
 }
 

@@ -47,7 +47,8 @@ TEST(EvalTrack, PrintsOneLinePerTrackerBaselinesFirstAndTracksAStaticScene) {
                            Streams::separate);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.err.find("track 1"), std::string::npos) << r.err;  // progress goes to stderr
-  const std::regex line(R"((\w+): tracks=(\d+) frames=(\d+) success=(\d\.\d{3}) centre=(\d\.\d{3}) ms_per_frame=(\d+\.\d{2}))");
+  const std::regex line(
+      R"((\w+): tracks=(\d+) frames=(\d+) success=(\d\.\d{3}) centre=(\d\.\d{3}) ms_per_frame=(\d+\.\d{2}))");
   std::istringstream out(r.out);
   std::vector<std::string> names;
   std::string l;
@@ -81,6 +82,27 @@ TEST(EvalTrack, TrackerSubsetAndBadGroundTruth) {
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_EQ(r.out.rfind("own: tracks=1 frames=11 success=1.000 centre=1.000 ms_per_frame=", 0), 0U) << r.out;
   EXPECT_EQ(r.err, "");
+  // --trace: a header, then one line per scored frame.
+  const auto trace = dir.path() / "trace.csv";
+  r = run_fovea({"eval-track", video, (dir.path() / "gt.txt").string(), "--min-boxes", "5", "--trackers", "own", "-q",
+                 "--trace", trace.string(), "--graph", FOVEA_SOURCE_DIR "/graphs/behaviours/track_person.json"},
+                Streams::separate);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  {
+    std::ifstream in(trace);
+    std::string header, row;
+    std::getline(in, header);
+    EXPECT_EQ(header, "tracker,track,frame,x,y,w,h,gt_x,gt_y,gt_w,gt_h");
+    int rows = 0;
+    while (std::getline(in, row)) ++rows;
+    EXPECT_EQ(rows, kFrames - 1);
+  }
+  // The combined graph loads and runs under the same protocol (its figures: docs/person-following-eval.md).
+  r = run_fovea({"eval-track", video, (dir.path() / "gt.txt").string(), "--min-boxes", "5", "--trackers", "own", "-q",
+                 "--graph", FOVEA_SOURCE_DIR "/graphs/behaviours/track_person_combined.json"},
+                Streams::separate);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(r.out.rfind("own: tracks=1 frames=11 ", 0), 0U) << r.out;
   {
     std::ofstream bad(dir.path() / "bad.txt");
     bad << "1,1,60,29,40,71,1\n2,1,oops\n";
