@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <optional>
 
 #include "hw/sim/renderer.hpp"
 #include "hw/sim/scene.hpp"
@@ -47,17 +48,20 @@ std::vector<ObjectInView> objects_in_view(const World& world, const RobotState& 
     v.type = o.type;
     v.color = o.color_name;
     v.distance = (((lo + hi) / 2).cast<double>() - optical_to_world.translation()).norm();
-    const auto inside = [&](const Eigen::Vector3d& q) {
-      if (q.z() <= 0.05) return false;
+    // The pixel of a point in the optical frame, when it is in front and inside the image.
+    const auto pixel_of = [&](const Eigen::Vector3d& q) -> std::optional<Eigen::Vector2d> {
+      if (q.z() <= 0.05) return std::nullopt;
       const Eigen::Vector2d px = model.to_pixel(q.x() / q.z(), q.y() / q.z());
-      return px.x() >= options.margin && px.y() >= options.margin && px.x() < model.width() - options.margin &&
-             px.y() < model.height() - options.margin;
+      if (px.x() < options.margin || px.y() < options.margin || px.x() >= model.width() - options.margin ||
+          px.y() >= model.height() - options.margin)
+        return std::nullopt;
+      return px;
     };
     v.whole = true;
     for (int corner = 0; corner < 8 && v.whole; ++corner) {
       const Eigen::Vector3f c((corner & 1) ? hi.x() : lo.x(), (corner & 2) ? hi.y() : lo.y(),
                               (corner & 4) ? hi.z() : lo.z());
-      v.whole = inside(world_to_optical * c.cast<double>());
+      v.whole = pixel_of(world_to_optical * c.cast<double>()).has_value();
     }
     double min_x = 1e9, min_y = 1e9, max_x = -1e9, max_y = -1e9;
     const int g = std::max(2, options.grid);
@@ -74,11 +78,12 @@ std::vector<ObjectInView> objects_in_view(const World& world, const RobotState& 
           const Eigen::Vector3f d = (target - origin).normalized();
           const float mine = first_hit(own, origin, d);
           if (!std::isfinite(mine)) continue;  // the ray through this sample misses the object's shape
-          if (!inside(q)) {
+          const std::optional<Eigen::Vector2d> seen_at = pixel_of(q);
+          if (!seen_at) {
             ++v.outside;
             continue;
           }
-          const Eigen::Vector2d px = model.to_pixel(q.x() / q.z(), q.y() / q.z());
+          const Eigen::Vector2d px = *seen_at;
           ++v.sampled;
           if (first_hit(scene.prims, origin, d) + 1e-3f < mine) continue;  // something is in front
           ++v.visible;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <numbers>
 #include <tuple>
 
@@ -33,53 +32,49 @@ void set_shape(Blob& b, const RunComponent& m) {
   b.fill = static_cast<double>(b.bbox[2]) * b.bbox[3] / n;
 }
 
-// A blob's outline from its runs: per row its leftmost and rightmost pixel (the convex hull of
-// its pixels, as unit squares, is the hull of those pixels' outer corners), per column its lowest
-// pixel (where it stands).
-struct Outline {
-  std::array<int, 4> box{};  // x, y, w, h
-  std::vector<int> left, right, bottom;
-  explicit Outline(const std::array<int, 4>& b)
-      : box(b), left(static_cast<size_t>(b[3]), std::numeric_limits<int>::max()),
-        right(static_cast<size_t>(b[3]), std::numeric_limits<int>::min()), bottom(static_cast<size_t>(b[2]), -1) {}
-  void add(const ComponentRun& r) {
-    const auto row = static_cast<size_t>(r.y - box[1]);
-    left[row] = std::min(left[row], r.s), right[row] = std::max(right[row], r.e - 1);
-    for (int x = r.s; x < r.e; ++x) bottom[static_cast<size_t>(x - box[0])] = r.y;  // rows come in order
+// The convex hull's area of a component's pixels taken as unit squares: the hull of the outer
+// corners of each row's leftmost and rightmost pixel (its runs come row by row).
+double hull_area(const std::vector<const ComponentRun*>& runs) {
+  std::vector<cv::Point> corners;
+  corners.reserve(4 * runs.size());
+  for (size_t k = 0; k < runs.size();) {
+    const int y = runs[k]->y, left = runs[k]->s;
+    int right = runs[k]->e;
+    for (; k < runs.size() && runs[k]->y == y; ++k) right = std::max(right, runs[k]->e);
+    corners.insert(corners.end(), {{left, y}, {right, y}, {left, y + 1}, {right, y + 1}});
   }
-  double hull_area() const {
-    std::vector<cv::Point> corners;
-    corners.reserve(4 * left.size());
-    for (size_t r = 0; r < left.size(); ++r) {
-      if (right[r] < left[r]) continue;
-      const int y = box[1] + static_cast<int>(r);
-      corners.insert(corners.end(), {{left[r], y}, {right[r] + 1, y}, {left[r], y + 1}, {right[r] + 1, y + 1}});
-    }
-    std::vector<cv::Point> hull;
-    cv::convexHull(corners, hull);
-    return cv::contourArea(hull);
-  }
-};
+  std::vector<cv::Point> hull;
+  cv::convexHull(corners, hull);
+  return cv::contourArea(hull);
+}
+
+// Per column of the box [x, y, w, h], the component's lowest pixel there (−1: none).
+std::vector<int> lowest_pixels(const std::vector<const ComponentRun*>& runs, const std::array<int, 4>& box) {
+  std::vector<int> bottom(static_cast<size_t>(box[2]), -1);
+  for (const ComponentRun* r : runs)  // rows come in order: the last run over a column is its lowest
+    for (int x = r->s; x < r->e; ++x) bottom[static_cast<size_t>(x - box[0])] = r->y;
+  return bottom;
+}
 
 // Whether another mask touches the blob's foot: in how many of its columns a pixel of another
 // mask lies within `rows` rows under the blob's lowest pixel of that column. Something of another
 // colour stands in front of the foot when that holds for a third of the blob's width.
 constexpr int kFootCover = 3;
-bool foot_hidden(const Masks& masks, size_t own, const Outline& outline, int rows) {
+bool foot_hidden(const Masks& masks, size_t own, const std::vector<int>& bottom, int x0, int rows) {
   int hit = 0;
-  for (size_t c = 0; c < outline.bottom.size(); ++c) {
-    const int x = outline.box[0] + static_cast<int>(c), bottom = outline.bottom[c];
-    if (bottom < 0) continue;
+  for (size_t c = 0; c < bottom.size(); ++c) {
+    const int x = x0 + static_cast<int>(c);
+    if (bottom[c] < 0) continue;
     bool covered = false;
     for (size_t i = 0; i < masks.size() && !covered; ++i) {
       const cv::Mat& o = masks[i].mask;
       if (i == own || o.empty() || x >= o.cols) continue;  // masks of another size: only where they overlap
-      for (int y = bottom + 1; y <= std::min(bottom + rows, o.rows - 1) && !covered; ++y)
+      for (int y = bottom[c] + 1; y <= std::min(bottom[c] + rows, o.rows - 1) && !covered; ++y)
         covered = o.at<uchar>(y, x) != 0;
     }
     hit += covered;
   }
-  return hit > 0 && kFootCover * hit >= outline.box[2];
+  return hit > 0 && kFootCover * hit >= static_cast<int>(bottom.size());
 }
 
 // Scratch of one extract_blobs call, reused for every mask.
@@ -100,10 +95,12 @@ void group_runs(Scratch& s) {
   for (size_t i = 0; i < s.runs.size(); ++i) s.order[next[static_cast<size_t>(s.runs[i].component)]++] = i;
 }
 
-Outline outline_of(const Scratch& s, size_t component, const std::array<int, 4>& box) {
-  Outline o(box);
-  for (size_t k = s.first[component]; k < s.first[component + 1]; ++k) o.add(s.runs[s.order[k]]);
-  return o;
+// The runs of component c, row by row.
+std::vector<const ComponentRun*> runs_of(const Scratch& s, size_t c) {
+  std::vector<const ComponentRun*> out;
+  out.reserve(s.first[c + 1] - s.first[c]);
+  for (size_t k = s.first[c]; k < s.first[c + 1]; ++k) out.push_back(&s.runs[s.order[k]]);
+  return out;
 }
 
 // The blobs of one mask that pass the filters (at most `max_blobs` plus ties), with their shapes.
@@ -121,7 +118,8 @@ void mask_blobs(const Masks& masks, size_t index, const BlobLimits& limits, Scra
     const int e = limits.edge_margin;
     if (e > 0 && (c.x0 < e || c.y0 < e || c.x1 > m.mask.cols - e || c.y1 > m.mask.rows - e))
       continue;  // cut by the image border: not the object's shape
-    if (limits.foot_rows > 0 && foot_hidden(masks, index, outline_of(scratch, ci, box), limits.foot_rows))
+    if (limits.foot_rows > 0 &&
+        foot_hidden(masks, index, lowest_pixels(runs_of(scratch, ci), box), box[0], limits.foot_rows))
       continue;  // behind something of another colour: its foot is hidden
     Blob b;
     b.bbox = box;
@@ -138,7 +136,7 @@ void mask_blobs(const Masks& masks, size_t index, const BlobLimits& limits, Scra
   }
   for (auto& [blob, ci] : kept) {
     set_shape(blob, scratch.components[ci]);
-    blob.solidity = blob.size / outline_of(scratch, ci, blob.bbox).hull_area();
+    blob.solidity = blob.size / hull_area(runs_of(scratch, ci));
     out.push_back(std::move(blob));
   }
 }
@@ -169,7 +167,8 @@ Blobs extract_blobs(const Masks& masks, const BlobLimits& limits) {
 }
 
 NodeSpec BlobExtract::spec() {
-  return SpecBuilder("blob.extract", "Connected regions of masks with size, bbox, centroid, eccentricity, theta, fill, solidity.")
+  return SpecBuilder("blob.extract",
+                     "Connected regions of masks with size, bbox, centroid, eccentricity, theta, fill, solidity.")
       .input(kMasks, "masks", InputMode::trigger, "named 0/255 masks")
       .output(kBlobs, "blobs", "blobs of every mask, largest first")
       .integer("min_size", 20, 1, {}, "smallest blob kept (pixels)", true)
