@@ -22,6 +22,7 @@ json to_json(const Blob& b) {
             {"color", b.color}};
   if (b.realsize) j["realsize"] = *b.realsize;
   if (b.solidity) j["solidity"] = *b.solidity;
+  if (b.part_of) j["part_of"] = *b.part_of;
   return j;
 }
 

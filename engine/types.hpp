@@ -48,6 +48,7 @@ struct Blob {
   std::string color;
   std::optional<double> realsize;   // m², when the frame has a pose and intrinsics
   std::optional<double> solidity;   // size / convex hull area of its pixels, <= 1 (blob.extract)
+  std::optional<int> part_of;       // a part cut from the blob at this index of the same list
 };
 using Blobs = std::vector<Blob>;
 json to_json(const Blob& b);

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "operators/blob/run_components.hpp"
+#include "operators/blob/split.hpp"
 #include "robot/camera_geometry.hpp"
 
 namespace fovea::ops {
@@ -56,25 +57,45 @@ std::vector<int> lowest_pixels(const std::vector<const ComponentRun*>& runs, con
   return bottom;
 }
 
-// Whether another mask touches the blob's foot: in how many of its columns a pixel of another
-// mask lies within `rows` rows under the blob's lowest pixel of that column. Something of another
-// colour stands in front of the foot when that holds for a third of the blob's width.
+// Whether something else hides the blob's foot: in how many of its columns `covered(x, y)` holds
+// for a pixel within `rows` rows under the blob's lowest pixel of that column (`bottom`, from x0
+// on). Something stands in front of the foot when that holds for a third of the blob's width, and
+// the blob's bottom there is not its own: an object behind another ends where the nearer one's
+// top outline begins, which is straight (a block's edge) or bulges up into it (the rim of a ball,
+// a cylinder, a trashcan), while a whole object that only stands on the nearer one's top in the
+// image shows its own foot, which bulges down (the near half of a base ellipse, a ball's
+// underside, a block's lower corner). So the contact is taken for the object's own foot when the
+// bottom over the touched columns lies on average more than kOwnFoot pixels below the chord
+// between the first and the last touched column.
 constexpr int kFootCover = 3;
-bool foot_hidden(const Masks& masks, size_t own, const std::vector<int>& bottom, int x0, int rows) {
-  int hit = 0;
+constexpr double kOwnFoot = 1.0;
+template <class Covered>
+bool foot_hidden(const std::vector<int>& bottom, int x0, int rows, Covered covered) {
+  std::vector<size_t> touched;
   for (size_t c = 0; c < bottom.size(); ++c) {
-    const int x = x0 + static_cast<int>(c);
     if (bottom[c] < 0) continue;
-    bool covered = false;
-    for (size_t i = 0; i < masks.size() && !covered; ++i) {
-      const cv::Mat& o = masks[i].mask;
-      if (i == own || o.empty() || x >= o.cols) continue;  // masks of another size: only where they overlap
-      for (int y = bottom[c] + 1; y <= std::min(bottom[c] + rows, o.rows - 1) && !covered; ++y)
-        covered = o.at<uchar>(y, x) != 0;
-    }
-    hit += covered;
+    const int x = x0 + static_cast<int>(c);
+    bool any = false;
+    for (int y = bottom[c] + 1; y <= bottom[c] + rows && !any; ++y) any = covered(x, y);
+    if (any) touched.push_back(c);
   }
-  return hit > 0 && kFootCover * hit >= static_cast<int>(bottom.size());
+  if (touched.empty() || kFootCover * touched.size() < bottom.size()) return false;
+  const size_t a = touched.front(), b = touched.back();
+  if (b == a) return true;
+  double below = 0;  // mean of bottom − chord over the touched columns (> 0: bulges down)
+  for (size_t c : touched)
+    below +=
+        bottom[c] - (bottom[a] + (bottom[b] - bottom[a]) * static_cast<double>(c - a) / static_cast<double>(b - a));
+  return below / static_cast<double>(touched.size()) <= kOwnFoot;
+}
+
+// Whether a mask other than `own` has a pixel at (x, y) (masks of another size: where they overlap).
+bool other_mask_at(const Masks& masks, size_t own, int x, int y) {
+  for (size_t i = 0; i < masks.size(); ++i) {
+    const cv::Mat& o = masks[i].mask;
+    if (i != own && x >= 0 && y >= 0 && x < o.cols && y < o.rows && o.at<uchar>(y, x) != 0) return true;
+  }
+  return false;
 }
 
 // Scratch of one extract_blobs call, reused for every mask.
@@ -103,13 +124,85 @@ std::vector<const ComponentRun*> runs_of(const Scratch& s, size_t c) {
   return out;
 }
 
+// A blob of this mask with the parts cut from it (`split`).
+struct Found {
+  Blob blob;
+  size_t mask;
+  Blobs parts;
+};
+
+// The runs of a component as a 0/255 mask of its box grown by a pixel (findContours wants a
+// background border); `origin` is the mask's top-left pixel in the frame.
+cv::Mat region_mask(const std::vector<const ComponentRun*>& runs, const std::array<int, 4>& box, cv::Point& origin) {
+  origin = {box[0] - 1, box[1] - 1};
+  cv::Mat region = cv::Mat::zeros(box[3] + 2, box[2] + 2, CV_8UC1);
+  for (const ComponentRun* r : runs) region.row(r->y - origin.y).colRange(r->s - origin.x, r->e - origin.x).setTo(255);
+  return region;
+}
+
+// Size, box, shape and solidity of a component found in a mask whose top-left pixel is `origin`.
+Blob blob_of(const RunComponent& c, const std::vector<const ComponentRun*>& runs, cv::Point origin,
+             const std::string& color) {
+  Blob b;
+  b.bbox = {c.x0 + origin.x, c.y0 + origin.y, c.x1 - c.x0, c.y1 - c.y0};
+  b.size = static_cast<double>(c.n);
+  b.color = color;
+  set_shape(b, c);  // the moments are translation-invariant but the centroid
+  b.centroid[0] += origin.x;
+  b.centroid[1] += origin.y;
+  b.solidity = b.size / hull_area(runs);
+  return b;
+}
+
+// Cuts `region` (one blob's pixels, or a part of them; a mask whose top-left pixel is `origin`)
+// at its notches and adds the parts that pass the filters to `parts`, cutting those that are
+// still not solid once more; false when it has no notches to cut at. A part whose foot stands on another mask, or on
+// the rest of the blob, is behind it: like a blob with a hidden foot it is dropped.
+constexpr int kCutLevels = 3;
+bool cut_parts(const cv::Mat& region, const cv::Mat& whole, cv::Point origin, int level, const Masks& masks,
+               size_t index, const BlobLimits& limits, Blobs& parts) {
+  const auto cut = cut_at_notches(region, limits.split_depth);
+  if (!cut) return false;
+  for (const cv::Mat& side : *cut) {
+    std::vector<RunComponent> comps;
+    std::vector<ComponentRun> runs;
+    run_components(side, limits.connectivity, comps, &runs);
+    if (comps.empty()) continue;
+    const auto largest = static_cast<int>(
+        std::max_element(comps.begin(), comps.end(), [](const auto& a, const auto& b) { return a.n < b.n; }) -
+        comps.begin());
+    if (comps[static_cast<size_t>(largest)].n < limits.min_size) continue;
+    std::vector<const ComponentRun*> own;
+    for (const auto& r : runs)
+      if (r.component == largest) own.push_back(&r);
+    Blob b = blob_of(comps[static_cast<size_t>(largest)], own, origin, masks[index].name);
+    cv::Mat piece = cv::Mat::zeros(region.size(), CV_8UC1);
+    for (const ComponentRun* r : own) piece.row(r->y).colRange(r->s, r->e).setTo(255);
+    std::vector<int> bottom = lowest_pixels(own, {b.bbox[0] - origin.x, b.bbox[1], b.bbox[2], b.bbox[3]});
+    for (int& y : bottom)
+      if (y >= 0) y += origin.y;
+    const auto covered = [&](int x, int y) {
+      const int cx = x - origin.x, cy = y - origin.y;
+      const bool rest = cx >= 0 && cy >= 0 && cx < whole.cols && cy < whole.rows && whole.at<uchar>(cy, cx) != 0 &&
+                        piece.at<uchar>(cy, cx) == 0;
+      return rest || other_mask_at(masks, index, x, y);
+    };
+    if (limits.foot_rows > 0 && foot_hidden(bottom, b.bbox[0], limits.foot_rows, covered)) continue;
+    // A part that is cut again gives way to its own parts: one reading of each piece of the blob.
+    const bool again = level + 1 < kCutLevels && *b.solidity < limits.split_below;
+    if (!again || !cut_parts(piece, whole, origin, level + 1, masks, index, limits, parts))
+      parts.push_back(std::move(b));
+  }
+  return true;
+}
+
 // The blobs of one mask that pass the filters (at most `max_blobs` plus ties), with their shapes.
-void mask_blobs(const Masks& masks, size_t index, const BlobLimits& limits, Scratch& scratch, Blobs& out) {
+void mask_blobs(const Masks& masks, size_t index, const BlobLimits& limits, Scratch& scratch, std::vector<Found>& out) {
   const NamedMask& m = masks[index];
   if (m.mask.empty()) return;
   run_components(m.mask, limits.connectivity, scratch.components, &scratch.runs);
   group_runs(scratch);
-  std::vector<std::pair<Blob, size_t>> kept;  // blob, component
+  std::vector<std::pair<Blob, size_t>> kept;  // blob (size and box), component
   for (size_t ci = 0; ci < scratch.components.size(); ++ci) {
     const RunComponent& c = scratch.components[ci];
     const auto area = static_cast<int>(c.n);
@@ -118,13 +211,12 @@ void mask_blobs(const Masks& masks, size_t index, const BlobLimits& limits, Scra
     const int e = limits.edge_margin;
     if (e > 0 && (c.x0 < e || c.y0 < e || c.x1 > m.mask.cols - e || c.y1 > m.mask.rows - e))
       continue;  // cut by the image border: not the object's shape
-    if (limits.foot_rows > 0 &&
-        foot_hidden(masks, index, lowest_pixels(runs_of(scratch, ci), box), box[0], limits.foot_rows))
+    if (limits.foot_rows > 0 && foot_hidden(lowest_pixels(runs_of(scratch, ci), box), box[0], limits.foot_rows,
+                                            [&](int x, int y) { return other_mask_at(masks, index, x, y); }))
       continue;  // behind something of another colour: its foot is hidden
     Blob b;
     b.bbox = box;
     b.size = area;
-    b.color = m.name;
     kept.emplace_back(std::move(b), ci);
   }
   std::sort(kept.begin(), kept.end(),
@@ -134,35 +226,43 @@ void mask_blobs(const Masks& masks, size_t index, const BlobLimits& limits, Scra
     while (end < kept.size() && coarse_key(kept[end].first) == coarse_key(kept[end - 1].first)) ++end;
     kept.resize(end);
   }
-  for (auto& [blob, ci] : kept) {
-    set_shape(blob, scratch.components[ci]);
-    blob.solidity = blob.size / hull_area(runs_of(scratch, ci));
-    out.push_back(std::move(blob));
+  for (const auto& [coarse, ci] : kept) {
+    const auto runs = runs_of(scratch, ci);
+    Found f{blob_of(scratch.components[ci], runs, {0, 0}, m.name), index, {}};
+    if (*f.blob.solidity < limits.split_below) {
+      cv::Point origin;
+      const cv::Mat region = region_mask(runs, f.blob.bbox, origin);
+      cut_parts(region, region, origin, 0, masks, index, limits, f.parts);
+      std::sort(f.parts.begin(), f.parts.end(), [](const Blob& a, const Blob& b) {
+        return std::tuple(coarse_key(a), a.centroid[1], a.centroid[0]) <
+               std::tuple(coarse_key(b), b.centroid[1], b.centroid[0]);
+      });
+    }
+    out.push_back(std::move(f));
   }
 }
 
 }  // namespace
 
 Blobs extract_blobs(const Masks& masks, const BlobLimits& limits) {
-  Blobs out;
-  std::vector<size_t> mask_of;
+  std::vector<Found> found;
   Scratch scratch;  // one set of buffers for every mask
-  for (size_t i = 0; i < masks.size(); ++i) {
-    mask_blobs(masks, i, limits, scratch, out);
-    mask_of.resize(out.size(), i);
-  }
-  std::vector<size_t> order(out.size());
-  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-    const Blob &p = out[a], &q = out[b];
-    return std::tuple(coarse_key(p), mask_of[a], p.centroid[1], p.centroid[0]) <
-           std::tuple(coarse_key(q), mask_of[b], q.centroid[1], q.centroid[0]);
+  for (size_t i = 0; i < masks.size(); ++i) mask_blobs(masks, i, limits, scratch, found);
+  std::sort(found.begin(), found.end(), [](const Found& f, const Found& g) {
+    const Blob &p = f.blob, &q = g.blob;
+    return std::tuple(coarse_key(p), f.mask, p.centroid[1], p.centroid[0]) <
+           std::tuple(coarse_key(q), g.mask, q.centroid[1], q.centroid[0]);
   });
-  if (limits.max_blobs > 0 && order.size() > static_cast<size_t>(limits.max_blobs))
-    order.resize(static_cast<size_t>(limits.max_blobs));
+  if (limits.max_blobs > 0 && found.size() > static_cast<size_t>(limits.max_blobs))
+    found.resize(static_cast<size_t>(limits.max_blobs));
   Blobs sorted;
-  sorted.reserve(order.size());
-  for (size_t i : order) sorted.push_back(std::move(out[i]));
+  sorted.reserve(found.size());
+  for (auto& f : found) sorted.push_back(std::move(f.blob));
+  for (size_t i = 0; i < found.size(); ++i)  // the parts after every whole blob, naming theirs
+    for (auto& part : found[i].parts) {
+      part.part_of = static_cast<int>(i);
+      sorted.push_back(std::move(part));
+    }
   return sorted;
 }
 
@@ -182,6 +282,11 @@ NodeSpec BlobExtract::spec() {
           "edge_margin", 0, 0, {},
           "drop blobs whose bounding box comes within this many pixels of the image edge (cut objects); 0 = keep all",
           true)
+      .number("split_solidity", 0, 0, 1,
+              "also cut blobs with solidity below this at their notches (two overlapping objects of one colour); "
+              "the parts follow the blobs with part_of; 0 = off",
+              true)
+      .number("split_depth", 4, 1, {}, "shallowest notch a cut starts at (pixels)", true)
       .choice("connectivity", "8", {"4", "8"}, "pixel neighbourhood of a region")
       .path("robot", "", "robot description for realsize (graphs/robots/b21.json); \"\" = no realsize")
       .choice("camera", "left", {"left", "right"}, "camera of the robot the masks come from");
@@ -193,6 +298,8 @@ void BlobExtract::update(const Params& p) {
   limits_.max_blobs = p.get<int>("max_blobs");
   limits_.edge_margin = p.get<int>("edge_margin");
   limits_.foot_rows = p.get<int>("foot_rows");
+  limits_.split_below = p.get<double>("split_solidity");
+  limits_.split_depth = p.get<double>("split_depth");
 }
 
 void BlobExtract::configure(const Params& p) {

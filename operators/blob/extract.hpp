@@ -3,7 +3,8 @@
 // DESIGN §13).
 //
 // Inputs:   masks (mask, trigger)  named 0/255 masks (color.threshold, morph.filter)
-// Outputs:  blobs (blobs)          the regions of every mask, largest first
+// Outputs:  blobs (blobs)          the regions of every mask, largest first (then the parts of
+//                                  `split_solidity`)
 // Params:   min_size     (int ≥ 1, default 20, dynamic)  smallest blob kept (pixels)
 //           max_size     (int ≥ 0, default 0 = no limit, dynamic)  largest blob kept (pixels)
 //           max_blobs    (int ≥ 0, default 0 = all, dynamic)  keep the largest N over all masks
@@ -18,6 +19,17 @@
 //                        its foot, so realsize (from the floor point under the foot) and shape are
 //                        not its own (the top of a trashcan behind another is a square block).
 //                        Less contact (a bottle's neck under a block's corner) is not a hidden foot
+//           split_solidity (number 0–1, default 0 = off, dynamic)  a blob whose solidity is below
+//                        this is also cut at its notches (split.hpp) into parts, which follow every
+//                        whole blob in the output with `part_of` = the index of theirs. Two objects
+//                        of one colour that overlap in the image are one blob that fits no model;
+//                        the parts are the objects (the nearer one whole, the farther one without
+//                        what the nearer hides). Parts go through min_size and the foot rule, the
+//                        rest of their blob counting as another mask (the farther part's foot is
+//                        behind the nearer one); a part still below the solidity is cut again and
+//                        gives way to its parts (at most three levels).
+//                        The classifier names a part only when it names nothing of its blob
+//           split_depth  (number px ≥ 1, default 4, dynamic)  the shallowest notch a cut starts at
 //           connectivity (4|8, default 8)
 //           robot        (path, default "")  robot description (graphs/robots/b21.json): with
 //                        it, frames whose pose has a tilt get `realsize`
@@ -58,8 +70,10 @@ namespace fovea::ops {
 struct BlobLimits {
   int min_size = 1, max_size = 0, max_blobs = 0;  // 0 = no limit
   int connectivity = 8;
-  int edge_margin = 0;  // pixels; a blob whose box comes closer to the mask's edge is dropped
-  int foot_rows = 0;    // rows under a blob searched for other masks (a hidden foot); 0 = off
+  int edge_margin = 0;     // pixels; a blob whose box comes closer to the mask's edge is dropped
+  int foot_rows = 0;       // rows under a blob searched for other masks (a hidden foot); 0 = off
+  double split_below = 0;  // solidity under which a blob is also cut at its notches; 0 = off
+  double split_depth = 4;  // pixels: the shallowest notch of a cut
 };
 
 // The features of every blob of `masks`, sorted and limited as above (no realsize).

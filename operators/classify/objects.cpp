@@ -13,8 +13,14 @@ NodeSpec ClassifyObjects::spec() {
       .input(kBlobs, "blobs", InputMode::trigger, "colour blobs of one frame (its pose gives the tilt)")
       .output(kObjects, "objects", "blobs that passed exactly one model of the list, with type and position")
       .path("models", nullptr, "object model base (graphs/models/objects.json)")
-      .param({"objects", ParamType::any_json, json::array(), {}, {}, {},
-              "object list of the active command: [{\"type\", \"color\"}], notype/nocolor match any", true})
+      .param({"objects",
+              ParamType::any_json,
+              json::array(),
+              {},
+              {},
+              {},
+              "object list of the active command: [{\"type\", \"color\"}], notype/nocolor match any",
+              true})
       .number("default_tilt", -0.35, -1.6, 1.6, "PTU tilt (rad, < 0 looks down) for frames without a pose", true)
       .path("robot", "", "robot description (graphs/robots/b21.json) for pos3d, distance and pos2d; empty: none")
       .event("object.found", {"type", "color", "bbox", "size", "pos3d", "distance"},
@@ -75,15 +81,25 @@ void ClassifyObjects::process(Context& ctx) {
   std::optional<CameraView> view;
   if (robot_) view = camera_view(*robot_, pose);
 
+  // Whole blobs first; a part (blob.extract's split) only when nothing of its blob was named:
+  // the parts are a second reading of a blob that fits no model, not more objects beside it.
   Objects out;
-  for (const Blob& b : *blobs) {
-    std::optional<std::string> type = classify(b, tilt);
-    if (!type) continue;
-    Object o{b, *type};
-    if (view) locate_object(o, *view, pose);
-    ctx.emit("object.found", to_json(o));
-    out.push_back(std::move(o));
-  }
+  std::vector<char> named(blobs->size(), 0);
+  const auto whole_of = [&](const Blob& b) { return static_cast<size_t>(*b.part_of); };
+  for (bool parts : {false, true})
+    for (size_t i = 0; i < blobs->size(); ++i) {
+      const Blob& b = (*blobs)[i];
+      const bool part = b.part_of && *b.part_of >= 0 && whole_of(b) < blobs->size();
+      if (part != parts || (part && named[whole_of(b)] == 1)) continue;
+      std::optional<std::string> type = classify(b, tilt);
+      if (!type) continue;
+      if (!part) named[i] = 1;
+      Object o{b, *type};
+      o.part_of.reset();  // an index into the blobs, not the objects
+      if (view) locate_object(o, *view, pose);
+      ctx.emit("object.found", to_json(o));
+      out.push_back(std::move(o));
+    }
   ctx.out(kObjects, std::move(out));
 }
 

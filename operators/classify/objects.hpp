@@ -17,7 +17,9 @@
 // Restrictive (the paper prefers omitting to misclassifying): a blob passes a model only when its
 // colour is one of the model's and every feature the model bounds lies inside the bounds
 // interpolated at the tilt; a blob that fits two models of the base is dropped as ambiguous,
-// unless the object list asks for a single type (then only that model is tried).
+// unless the object list asks for a single type (then only that model is tried). A blob with
+// `part_of` (cut from a blob by blob.extract's split_solidity) is tried only when the blob it was
+// cut from was not named.
 
 #include <optional>
 

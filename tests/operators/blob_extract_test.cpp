@@ -192,6 +192,81 @@ TEST(BlobExtract, FootRowsLookUnderEachColumnsLowestPixel) {
   EXPECT_EQ(yellows(), 0);
 }
 
+TEST(BlobExtract, FootRowsKeepAWholeObjectStandingOnAnothersTopInTheImage) {
+  // A ball-like yellow blob whose round underside (half an ellipse, rows 70..78) touches the
+  // straight top edge of a blue block in front at row 79 over most of its width: the foot is
+  // its own (it bulges down below the chord of the touched columns) and the blob is kept.
+  cv::Mat yellow = blank(), blue = blank();
+  yellow(cv::Rect(100, 40, 41, 31)).setTo(255);
+  cv::ellipse(yellow, {120, 70}, {20, 8}, 0, 0, 180, cv::Scalar(255), cv::FILLED);
+  blue(cv::Rect(90, 79, 70, 40)).setTo(255);
+  const auto yellows = [](const cv::Mat& y, const cv::Mat& b) {
+    int n = 0;
+    for (const auto& x : extract({{"yellow", y}, {"blue", b}}, {{"foot_rows", 4}})) n += x.color == "yellow";
+    return n;
+  };
+  EXPECT_EQ(yellows(yellow, blue), 1);
+  // The same box behind a blue cylinder whose top rim bulges up into it: the yellow blob ends
+  // where the rim begins, its bottom lies above the chord: hidden, dropped.
+  cv::Mat behind = blank(), rim = blank();
+  behind(cv::Rect(100, 40, 41, 41)).setTo(255);
+  cv::ellipse(rim, {120, 88}, {26, 14}, 0, 0, 360, cv::Scalar(255), cv::FILLED);
+  rim(cv::Rect(94, 88, 53, 40)).setTo(255);
+  behind.setTo(0, rim);
+  EXPECT_EQ(yellows(behind, rim), 0);
+}
+
+// Two overlapping rectangles of one colour: a farther one (columns 40..79, rows 20..79) and a
+// nearer one in front of its lower right (columns 60..119, rows 50..129).
+cv::Mat two_objects_of_one_colour() {
+  cv::Mat m = blank();
+  m(cv::Rect(40, 20, 40, 60)).setTo(255);
+  m(cv::Rect(60, 50, 60, 80)).setTo(255);
+  return m;
+}
+
+TEST(BlobExtract, SplitCutsTwoOverlappingObjectsOfOneColourAtTheirNotches) {
+  const cv::Mat m = two_objects_of_one_colour();
+  Blobs b = extract({{"blue", m}}, {{"split_solidity", 0.95}});
+  ASSERT_EQ(b.size(), 3u);
+  EXPECT_FALSE(b[0].part_of);
+  EXPECT_EQ(b[0].size, 40 * 60 + 60 * 80 - 20 * 30);
+  EXPECT_LT(*b[0].solidity, 0.95);
+  // The cut runs from notch to notch, (80, 50) to (59, 80), across the overlap, which it shares
+  // between the two: the nearer object keeps its box and all but about half of the overlap.
+  const auto nearer = std::find_if(b.begin(), b.end(), [](const Blob& x) { return x.bbox[0] == 60; });
+  const auto farther = std::find_if(b.begin(), b.end(), [](const Blob& x) { return x.bbox[0] == 40 && x.part_of; });
+  ASSERT_NE(nearer, b.end());
+  ASSERT_NE(farther, b.end());
+  EXPECT_EQ(nearer->part_of, 0);
+  EXPECT_EQ(farther->part_of, 0);
+  EXPECT_EQ(nearer->bbox, (std::array<int, 4>{60, 50, 60, 80}));
+  EXPECT_NEAR(nearer->size, 60 * 80 - 20 * 30 / 2, 40);
+  EXPECT_GT(*nearer->solidity, 0.97);
+  EXPECT_EQ(farther->bbox[1], 20);
+  EXPECT_EQ(nearer->size + farther->size, b[0].size) << "the parts share the blob's pixels";
+  EXPECT_EQ(nearer->color, "blue");
+  // With the foot rule the farther part, whose foot stands on the nearer one, is dropped.
+  b = extract({{"blue", m}}, {{"split_solidity", 0.95}, {"foot_rows", 4}});
+  ASSERT_EQ(b.size(), 2u);
+  EXPECT_EQ(b[1].bbox, (std::array<int, 4>{60, 50, 60, 80}));
+}
+
+TEST(BlobExtract, SplitLeavesSolidBlobsAndIsOffByDefault) {
+  cv::Mat m = two_objects_of_one_colour();
+  cv::circle(m, {220, 120}, 30, cv::Scalar(255), cv::FILLED);
+  EXPECT_EQ(extract({{"blue", m}}).size(), 2u) << "default: no parts";
+  const Blobs b = extract({{"blue", m}}, {{"split_solidity", 0.95}});
+  ASSERT_EQ(b.size(), 4u);
+  EXPECT_FALSE(b[0].part_of);
+  EXPECT_FALSE(b[1].part_of);
+  EXPECT_EQ(b[2].part_of, 0) << "parts follow every whole blob";
+  EXPECT_EQ(b[3].part_of, 0) << "the disc (solidity above the bound) is not cut";
+  EXPECT_EQ(extract({{"blue", m}}, {{"split_solidity", 0.8}}).size(), 2u)
+      << "the two objects' solidity, 6600 / 8100, is above 0.8";
+  EXPECT_EQ(extract({{"blue", m}}, {{"split_solidity", 0.95}, {"split_depth", 40}}).size(), 2u) << "no notch that deep";
+}
+
 TEST(BlobExtract, SizeLimitsChangeWhileActive) {
   NodeHarness h(builtin_registry(), "blob.extract");
   cv::Mat m = blank();

@@ -55,8 +55,9 @@ TEST_F(ClassifyObjectsTest, RestrictiveRejection) {
   // One feature outside is enough; so is a colour the model never has.
   EXPECT_EQ(classify(h, {make_blob("blue", 500, 1.35)}, -0.4), Names{});  // too eccentric for a ball
   EXPECT_EQ(classify(h, {make_blob("orange", 500)}, -0.4), Names{});
-  EXPECT_EQ(classify(h, {make_blob("blue", 500), make_blob("blue", 500, 2.0, {0, 0, 20, 40}),
-                         make_blob("blue", 500, 2.0, {0, 0, 20, 80})},
+  EXPECT_EQ(classify(h,
+                     {make_blob("blue", 500), make_blob("blue", 500, 2.0, {0, 0, 20, 40}),
+                      make_blob("blue", 500, 2.0, {0, 0, 20, 80})},
                      -0.4),
             (Names{"ball/blue", "trashcan/blue"}))
       << "aspect 4 is no trashcan";
@@ -83,6 +84,23 @@ TEST_F(ClassifyObjectsTest, Wildcards) {
   EXPECT_EQ(classify(all, blobs, -0.4), (Names{"ball/yellow", "ball/blue", "trashcan/yellow", "ball/green"}));
   NodeHarness none = classifier(json::array());
   EXPECT_EQ(classify(none, blobs, -0.4), Names{}) << "no active command: nothing is searched";
+}
+
+TEST_F(ClassifyObjectsTest, APartIsReadOnlyWhenNothingOfItsBlobIsNamed) {
+  // blob.extract's split: parts follow the whole blobs, part_of naming theirs.
+  NodeHarness h = classifier(json::parse(R"([{"type": "notype", "color": "nocolor"}])"));
+  Blob whole_ball = make_blob("red", 500), no_model = make_blob("blue", 5000, 3.0);
+  Blob part_of_ball = make_blob("red", 300), part_of_other = make_blob("blue", 400);
+  part_of_ball.part_of = 0;
+  part_of_other.part_of = 1;
+  EXPECT_EQ(classify(h, {whole_ball, no_model, part_of_ball, part_of_other}, -0.4), (Names{"ball/red", "ball/blue"}))
+      << "the ball's part is not a second ball; the blob no model fits is read by its part";
+  const Objects* objects = h.out<Objects>("objects");
+  ASSERT_TRUE(objects && objects->size() == 2);
+  EXPECT_FALSE((*objects)[1].part_of) << "part_of indexes blobs, not objects";
+  // A part whose index names no blob of the list is read as a blob of its own.
+  part_of_other.part_of = 7;
+  EXPECT_EQ(classify(h, {part_of_other}, -0.4), Names{"ball/blue"});
 }
 
 TEST_F(ClassifyObjectsTest, TheObjectListChangesLive) {
@@ -117,8 +135,8 @@ TEST_F(ClassifyObjectsTest, BadParametersAreConfigurationErrors) {
 }
 
 TEST_F(ClassifyObjectsTest, PositionFromTheFloorPointUnderTheBlob) {
-  NodeHarness h = classifier(json::parse(R"([{"type": "ball"}])"),
-                             {{"robot", FOVEA_SOURCE_DIR "/graphs/robots/b21.json"}});
+  NodeHarness h =
+      classifier(json::parse(R"([{"type": "ball"}])"), {{"robot", FOVEA_SOURCE_DIR "/graphs/robots/b21.json"}});
   // Bottom centre of this bbox is the principal point (319.5, 239.5): the object stands where
   // the optical axis meets the floor, straight ahead of the robot at (1, 2) heading +y.
   const Pose pose = base_pose(1, 2, std::numbers::pi / 2, 0, -0.5);
