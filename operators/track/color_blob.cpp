@@ -55,6 +55,8 @@ NodeSpec ColorBlobTracker::spec() {
               "the whole person's startup box [x, y, w, h] for the person output ([] = none)",
               false})
       .number("occlusion", 0, 0, 1, "a detection with less mass than this × the mean mass is a miss (0 = off)")
+      .number("redetect_mass", 0, 0, 1,
+              "size region, after person.lost: a detection needs this × the mean mass before the loss (0 = any)")
       .text("color", "person", "the output blob's color field")
       .param({"region",
               ParamType::any_json,
@@ -78,6 +80,7 @@ void ColorBlobTracker::configure(const Params& p) {
   motion_ = p.get<std::string>("motion") == "constant_velocity";
   smoothing_ = p.get<double>("smoothing");
   occlusion_ = p.get<double>("occlusion");
+  redetect_mass_ = p.get<double>("redetect_mass");
   mean_mass_ = 0;
   start_ = parse_region(p.at("region"), "track.color_blob: region");
   fixed_size_ = p.get<std::string>("size") == "region";
@@ -115,25 +118,28 @@ cv::Point2d ColorBlobTracker::predicted() const {
 
 std::optional<Blob> ColorBlobTracker::mean_shift(const cv::Mat& prob) {
   const cv::Rect frame(0, 0, prob.cols, prob.rows);
-  cv::Rect window;
   if (last_ && !lost_) {
     const cv::Point2d c = predicted();
     const double w = std::max(8.0, last_->bbox[2] * window_), h = std::max(8.0, last_->bbox[3] * window_);
-    window = cv::Rect(cvRound(c.x - w / 2), cvRound(c.y - h / 2), cvRound(w), cvRound(h)) & frame;
-  } else if (!last_ && start_ && !(*start_ & frame).empty()) {
-    window = *start_ & frame;  // the first frame: where the model was built
-  } else {
-    // No track: the largest region of non-zero probability seeds the window.
-    auto seed = largest_blob(prob > 0);
-    if (!seed) return std::nullopt;
-    window = cv::Rect(seed->bbox[0], seed->bbox[1], seed->bbox[2], seed->bbox[3]);
-    if (fixed_size_) {
-      const double w = start_->width * window_, h = start_->height * window_;
-      window =
-          cv::Rect(cvRound(seed->centroid[0] - w / 2), cvRound(seed->centroid[1] - h / 2), cvRound(w), cvRound(h)) &
-          frame;
-    }
+    return settle(prob, cv::Rect(cvRound(c.x - w / 2), cvRound(c.y - h / 2), cvRound(w), cvRound(h)) & frame,
+                  occlusion_ * mean_mass_);
   }
+  if (!last_ && start_ && !(*start_ & frame).empty())
+    return settle(prob, *start_ & frame, 0);  // the first frame: where the model was built
+  // No track: the largest region of non-zero probability seeds the window.
+  auto seed = largest_blob(prob > 0);
+  if (!seed) return std::nullopt;
+  return settle(prob, seed_window(*seed, frame), redetect_mass_ * mean_mass_);
+}
+
+cv::Rect ColorBlobTracker::seed_window(const Blob& seed, const cv::Rect& frame) const {
+  if (!fixed_size_) return cv::Rect(seed.bbox[0], seed.bbox[1], seed.bbox[2], seed.bbox[3]);
+  const double w = start_->width * window_, h = start_->height * window_;
+  return cv::Rect(cvRound(seed.centroid[0] - w / 2), cvRound(seed.centroid[1] - h / 2), cvRound(w), cvRound(h)) & frame;
+}
+
+std::optional<Blob> ColorBlobTracker::settle(const cv::Mat& prob, cv::Rect window, double min_mass) {
+  const cv::Rect frame(0, 0, prob.cols, prob.rows);
   // Mean-shift (cv::meanShift lives in opencv_video, which this library does not link): move the
   // window to the weighted centre of gravity of what it covers until it moves less than a pixel.
   for (int i = 0; i < iterations_ && !window.empty(); ++i) {
@@ -160,7 +166,7 @@ std::optional<Blob> ColorBlobTracker::mean_shift(const cv::Mat& prob) {
     if (box.empty() || cv::countNonZero(prob(box)) == 0) return std::nullopt;
     const cv::Moments bm = cv::moments(prob(box), false);
     mass_ = bm.m00;
-    if (occlusion_ > 0 && last_ && !lost_ && mass_ < occlusion_ * mean_mass_) return std::nullopt;  // hidden
+    if (mass_ < min_mass) return std::nullopt;  // hidden, or too weak to be the person
     Blob b = blob_from(bm, box, support);
     b.bbox = {fixed.x, fixed.y, fixed.width, fixed.height};
     return b;

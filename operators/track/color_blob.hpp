@@ -37,6 +37,12 @@
 //                  earlier detections' masses is a miss: the person is hidden (a discriminative
 //                  model gives the occluder little) and the window coasts on the prediction
 //                  instead of sliding onto the occluder (0 = off; beyond the paper)
+//           redetect_mass (number 0..1, default 0)  size region: after person.lost, a detection
+//                  needs at least this fraction of the mean probability mass of the detections
+//                  before the loss (0 = any, the paper). Without it the occlusion test only
+//                  delays the jump: once lost, the largest region of the colour anywhere is taken,
+//                  however weak; with it a re-detection needs the evidence a tracked detection
+//                  needs (the occlusion fraction), since there is no position to support it
 //           color (string, default "person")  the blob's color field
 //           region (json [x, y, w, h] or [], default [])  probability image: the first search
 //                  window (the startup region the model was built from); [] = search the whole
@@ -71,6 +77,8 @@ class ColorBlobTracker final : public Node {
  private:
   std::optional<Blob> largest_blob(const cv::Mat& mask) const;
   std::optional<Blob> mean_shift(const cv::Mat& prob);
+  std::optional<Blob> settle(const cv::Mat& prob, cv::Rect window, double min_mass);
+  cv::Rect seed_window(const Blob& seed, const cv::Rect& frame) const;
   void out_person(Context& ctx, const Blob& b) const;
   cv::Point2d predicted() const;
   void detected(Context& ctx, const Blob& b);
@@ -78,7 +86,7 @@ class ColorBlobTracker final : public Node {
 
   std::string mask_name_, color_;
   int min_pixels_ = 50, lost_frames_ = 5, iterations_ = 10;
-  double window_ = 1.5, smoothing_ = 1, occlusion_ = 0;
+  double window_ = 1.5, smoothing_ = 1, occlusion_ = 0, redetect_mass_ = 0;
   double mass_ = 0, mean_mass_ = 0;  // the last detection's probability mass, the running mean
   bool motion_ = false;
   bool fixed_size_ = false;         // size = region

@@ -160,7 +160,6 @@ TEST(ColorBlobTracker, StartupRegionPicksThePersonBesideALargerRegion) {
   EXPECT_THROW(tracker({{"region", {1, 2, 3}}}), std::exception);
 }
 
-
 TEST(ColorBlobTracker, RegionSizeKeepsTheBoxWhereSupportGrowsIt) {
   // The target sits on a same-colour band: the support's box grows with the band, the region's
   // size (size = region) stays the startup box's, centred on the target.
@@ -178,7 +177,6 @@ TEST(ColorBlobTracker, RegionSizeKeepsTheBoxWhereSupportGrowsIt) {
   EXPECT_NEAR(blobs_of(fixed).at(0).centroid[0], 59.5, 1.0);
   EXPECT_THROW(tracker({{"size", "region"}}), std::exception);  // region size without a region
 }
-
 
 TEST(ColorBlobTracker, OcclusionCoastsAndThePersonBoxMovesAlong) {
   // The target moves 6 px per frame; in frames 4 and 5 a weak occluder covers it (mass 1/4 of
@@ -205,6 +203,33 @@ TEST(ColorBlobTracker, OcclusionCoastsAndThePersonBoxMovesAlong) {
   NodeHarness plain = tracker({{"region", {28, 48, 24, 24}}});
   step_prob(plain, probability({40, 60}, false));
   EXPECT_TRUE(plain.out<Blobs>("person")->empty());  // no person box set
+}
+
+TEST(ColorBlobTracker, RedetectMassRefusesAWeakRegionAfterTheLoss) {
+  // The target stands at x 40 and vanishes for seven frames (lost after the sixth); meanwhile a
+  // weak region of its colour (20 × 20 px of value 40: 0.15 of the target's mass) lies at x 150.
+  // Without redetect_mass the lost tracker takes it at once; with 0.5 it waits for the target,
+  // which comes back at x 100, and reports person.found there.
+  for (const double redetect : {0.0, 0.5}) {
+    NodeHarness h =
+        tracker({{"region", {28, 48, 24, 24}}, {"size", "region"}, {"occlusion", 0.5}, {"redetect_mass", redetect}});
+    for (int i = 0; i < 3; ++i) step_prob(h, probability({40, 60}, false));
+    cv::Mat weak(120, 200, CV_8UC1, cv::Scalar(0));
+    weak(cv::Rect(140, 50, 20, 20)) = 40;
+    std::vector<double> xs;
+    for (int i = 0; i < 7; ++i) xs.push_back(step_prob(h, weak).x);
+    cv::Mat back = probability({100, 60}, false);
+    weak(cv::Rect(140, 50, 20, 20)).copyTo(back(cv::Rect(140, 50, 20, 20)));
+    xs.push_back(step_prob(h, back).x);
+    for (int i = 0; i < 6; ++i) EXPECT_EQ(xs[i], -1) << "redetect " << redetect << ", frame " << i;  // occluded
+    if (redetect == 0) {
+      EXPECT_NEAR(xs[6], 149.5, 1) << "the weak region, taken on the first search after the loss";
+    } else {
+      EXPECT_EQ(xs[6], -1) << "too weak to be the person";
+      EXPECT_NEAR(xs[7], 99.5, 1) << "the target again";
+      EXPECT_EQ(count_events(h.all_events(), "person.found"), 1);
+    }
+  }
 }
 
 }  // namespace
