@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <numbers>
 #include <tuple>
 
@@ -65,8 +66,8 @@ std::vector<int> lowest_pixels(const std::vector<const ComponentRun*>& runs, con
 // a cylinder, a trashcan), while a whole object that only stands on the nearer one's top in the
 // image shows its own foot, which bulges down (the near half of a base ellipse, a ball's
 // underside, a block's lower corner). So the contact is taken for the object's own foot when the
-// bottom over the touched columns lies on average more than kOwnFoot pixels below the chord
-// between the first and the last touched column.
+// bottom over the longest smooth stretch of touched columns lies on average more than kOwnFoot
+// pixels below the chord between the stretch's ends.
 constexpr int kFootCover = 3;
 constexpr double kOwnFoot = 1.0;
 template <class Covered>
@@ -80,13 +81,21 @@ bool foot_hidden(const std::vector<int>& bottom, int x0, int rows, Covered cover
     if (any) touched.push_back(c);
   }
   if (touched.empty() || kFootCover * touched.size() < bottom.size()) return false;
-  const size_t a = touched.front(), b = touched.back();
-  if (b == a) return true;
-  double below = 0;  // mean of bottom − chord over the touched columns (> 0: bulges down)
-  for (size_t c : touched)
-    below +=
-        bottom[c] - (bottom[a] + (bottom[b] - bottom[a]) * static_cast<double>(c - a) / static_cast<double>(b - a));
-  return below / static_cast<double>(touched.size()) <= kOwnFoot;
+  // The shape is read on the longest smooth stretch of touched columns (neighbours, bottoms at
+  // most 2 rows apart): a steep side that touches another object beside it is no foot line.
+  size_t a = 0, b = 0;
+  for (size_t i = 0, start = 0; i < touched.size(); ++i) {
+    if (i > 0 && (touched[i] != touched[i - 1] + 1 || std::abs(bottom[touched[i]] - bottom[touched[i - 1]]) > 2))
+      start = i;
+    if (i - start > b - a) a = start, b = i;
+  }
+  const size_t first = touched[a], last = touched[b];
+  if (last - first < 2) return true;
+  double below = 0;  // mean of bottom − chord over the stretch (> 0: it bulges down)
+  for (size_t c = first; c <= last; ++c)
+    below += bottom[c] - (bottom[first] + (bottom[last] - bottom[first]) * static_cast<double>(c - first) /
+                                              static_cast<double>(last - first));
+  return below / static_cast<double>(last - first + 1) <= kOwnFoot;
 }
 
 // Whether a mask other than `own` has a pixel at (x, y) (masks of another size: where they overlap).
