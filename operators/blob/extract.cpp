@@ -67,11 +67,12 @@ std::vector<int> lowest_pixels(const std::vector<const ComponentRun*>& runs, con
 // image shows its own foot, which bulges down (the near half of a base ellipse, a ball's
 // underside, a block's lower corner). So the contact is taken for the object's own foot when the
 // bottom over the longest smooth stretch of touched columns lies on average more than kOwnFoot
-// pixels below the chord between the stretch's ends.
+// pixels below the chord between the stretch's ends (`own_foot_test`; a part cut from a blob
+// skips it on the rest of its blob: that bottom is the straight cut, which says nothing).
 constexpr int kFootCover = 3;
 constexpr double kOwnFoot = 1.0;
 template <class Covered>
-bool foot_hidden(const std::vector<int>& bottom, int x0, int rows, Covered covered) {
+bool foot_hidden(const std::vector<int>& bottom, int x0, int rows, Covered covered, bool own_foot_test = true) {
   std::vector<size_t> touched;
   for (size_t c = 0; c < bottom.size(); ++c) {
     if (bottom[c] < 0) continue;
@@ -81,6 +82,7 @@ bool foot_hidden(const std::vector<int>& bottom, int x0, int rows, Covered cover
     if (any) touched.push_back(c);
   }
   if (touched.empty() || kFootCover * touched.size() < bottom.size()) return false;
+  if (!own_foot_test) return true;
   // The shape is read on the longest smooth stretch of touched columns (neighbours, bottoms at
   // most 2 rows apart): a steep side that touches another object beside it is no foot line.
   size_t a = 0, b = 0;
@@ -190,13 +192,16 @@ bool cut_parts(const cv::Mat& region, const cv::Mat& whole, cv::Point origin, in
     std::vector<int> bottom = lowest_pixels(own, {b.bbox[0] - origin.x, b.bbox[1], b.bbox[2], b.bbox[3]});
     for (int& y : bottom)
       if (y >= 0) y += origin.y;
-    const auto covered = [&](int x, int y) {
+    const auto rest = [&](int x, int y) {
       const int cx = x - origin.x, cy = y - origin.y;
-      const bool rest = cx >= 0 && cy >= 0 && cx < whole.cols && cy < whole.rows && whole.at<uchar>(cy, cx) != 0 &&
-                        piece.at<uchar>(cy, cx) == 0;
-      return rest || other_mask_at(masks, index, x, y);
+      return cx >= 0 && cy >= 0 && cx < whole.cols && cy < whole.rows && whole.at<uchar>(cy, cx) != 0 &&
+             piece.at<uchar>(cy, cx) == 0;
     };
-    if (limits.foot_rows > 0 && foot_hidden(bottom, b.bbox[0], limits.foot_rows, covered)) continue;
+    const auto covered = [&](int x, int y) { return rest(x, y) || other_mask_at(masks, index, x, y); };
+    // On the rest of its blob a part stands behind it whatever the shape: that bottom is the cut.
+    if (limits.foot_rows > 0 && (foot_hidden(bottom, b.bbox[0], limits.foot_rows, rest, false) ||
+                                 foot_hidden(bottom, b.bbox[0], limits.foot_rows, covered)))
+      continue;
     // A part that is cut again gives way to its own parts: one reading of each piece of the blob.
     const bool again = level + 1 < kCutLevels && *b.solidity < limits.split_below;
     if (!again || !cut_parts(piece, whole, origin, level + 1, masks, index, limits, parts))
