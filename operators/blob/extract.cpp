@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <numbers>
 #include <tuple>
 
@@ -98,6 +99,42 @@ bool foot_hidden(const std::vector<int>& bottom, int x0, int rows, Covered cover
     below += bottom[c] - (bottom[first] + (bottom[last] - bottom[first]) * static_cast<double>(c - first) /
                                               static_cast<double>(last - first));
   return below / static_cast<double>(last - first + 1) <= kOwnFoot;
+}
+
+// Whether a nearer object hides a side of the blob (`side_cols`): beside the outermost pixel of
+// at least half of the blob's rows on one side `covered` holds within `cols` columns, and
+// something covered lies under the blob's lowest row on that side, within `2·cols` rows: its
+// foot is lower in the image, so it is nearer and the blob's side is its outline. A ball behind
+// a trashcan's edge leaves a sliver with a bottle's shape. `runs` are in the coordinates of a
+// mask whose top-left pixel is `origin`; `box` is in the frame's.
+template <class Covered>
+bool side_hidden(const std::vector<const ComponentRun*>& runs, cv::Point origin, const std::array<int, 4>& box,
+                 int cols, Covered covered) {
+  const auto h = static_cast<size_t>(box[3]);
+  std::vector<int> left(h, std::numeric_limits<int>::max()), right(h, std::numeric_limits<int>::min());
+  for (const ComponentRun* r : runs) {
+    const auto i = static_cast<size_t>(r->y + origin.y - box[1]);
+    left[i] = std::min(left[i], r->s + origin.x);
+    right[i] = std::max(right[i], r->e - 1 + origin.x);
+  }
+  const int bottom = box[1] + box[3] - 1, half = box[2] / 2;
+  for (const int side : {-1, 1}) {
+    size_t touched = 0, rows = 0;
+    for (size_t i = 0; i < h; ++i) {
+      if (right[i] < left[i]) continue;
+      ++rows;
+      const int edge = side < 0 ? left[i] : right[i], y = box[1] + static_cast<int>(i);
+      bool any = false;
+      for (int d = 1; d <= cols && !any; ++d) any = covered(edge + side * d, y);
+      touched += any;
+    }
+    if (touched == 0 || 2 * touched < rows) continue;
+    const int x0 = side < 0 ? box[0] - half : box[0] + half, x1 = side < 0 ? box[0] + half : box[0] + box[2] + half;
+    for (int y = bottom + 1; y <= bottom + 2 * cols; ++y)
+      for (int x = x0; x < x1; ++x)
+        if (covered(x, y)) return true;
+  }
+  return false;
 }
 
 // Whether a mask other than `own` has a pixel at (x, y) (masks of another size: where they overlap).
@@ -202,6 +239,9 @@ bool cut_parts(const cv::Mat& region, const cv::Mat& whole, cv::Point origin, in
     if (limits.foot_rows > 0 && (foot_hidden(bottom, b.bbox[0], limits.foot_rows, rest, false) ||
                                  foot_hidden(bottom, b.bbox[0], limits.foot_rows, covered)))
       continue;
+    if (limits.side_cols > 0 && side_hidden(own, origin, b.bbox, limits.side_cols,
+                                            [&](int x, int y) { return other_mask_at(masks, index, x, y); }))
+      continue;
     // A part that is cut again gives way to its own parts: one reading of each piece of the blob.
     const bool again = level + 1 < kCutLevels && *b.solidity < limits.split_below;
     if (!again || !cut_parts(piece, whole, origin, level + 1, masks, index, limits, parts))
@@ -228,6 +268,9 @@ void mask_blobs(const Masks& masks, size_t index, const BlobLimits& limits, Scra
     if (limits.foot_rows > 0 && foot_hidden(lowest_pixels(runs_of(scratch, ci), box), box[0], limits.foot_rows,
                                             [&](int x, int y) { return other_mask_at(masks, index, x, y); }))
       continue;  // behind something of another colour: its foot is hidden
+    if (limits.side_cols > 0 && side_hidden(runs_of(scratch, ci), {0, 0}, box, limits.side_cols,
+                                            [&](int x, int y) { return other_mask_at(masks, index, x, y); }))
+      continue;  // beside and behind something nearer: its side is hidden
     Blob b;
     b.bbox = box;
     b.size = area;
@@ -296,6 +339,10 @@ NodeSpec BlobExtract::spec() {
           "edge_margin", 0, 0, {},
           "drop blobs whose bounding box comes within this many pixels of the image edge (cut objects); 0 = keep all",
           true)
+      .integer("side_cols", 0, 0, {},
+               "drop blobs with another mask within this many columns beside half of their rows on one side, "
+               "and under their foot there (behind a nearer object); 0 = off",
+               true)
       .number("split_solidity", 0, 0, 1,
               "also cut blobs with solidity below this at their notches (two overlapping objects of one colour); "
               "the parts follow the blobs with part_of; 0 = off",
@@ -312,6 +359,7 @@ void BlobExtract::update(const Params& p) {
   limits_.max_blobs = p.get<int>("max_blobs");
   limits_.edge_margin = p.get<int>("edge_margin");
   limits_.foot_rows = p.get<int>("foot_rows");
+  limits_.side_cols = p.get<int>("side_cols");
   limits_.split_below = p.get<double>("split_solidity");
   limits_.split_depth = p.get<double>("split_depth");
 }

@@ -19,6 +19,12 @@
 //                        its foot, so realsize (from the floor point under the foot) and shape are
 //                        not its own (the top of a trashcan behind another is a square block).
 //                        Less contact (a bottle's neck under a block's corner) is not a hidden foot
+//           side_cols    (int ≥ 0, default 0 = off, dynamic)  drop blobs with pixels of another mask
+//                        within this many columns beside the outermost pixel of half their rows on
+//                        one side, when that mask also has pixels under the blob's foot on that side
+//                        (within 2·side_cols rows): a nearer object hides that side, and what is left
+//                        of the object has neither its size nor its shape (a ball's sliver beside a
+//                        trashcan is a bottle)
 //           split_solidity (number 0–1, default 0 = off, dynamic)  a blob whose solidity is below
 //                        this is also cut at its notches (split.hpp) into parts, which follow every
 //                        whole blob in the output with `part_of` = the index of theirs. Two objects
@@ -72,6 +78,7 @@ struct BlobLimits {
   int connectivity = 8;
   int edge_margin = 0;     // pixels; a blob whose box comes closer to the mask's edge is dropped
   int foot_rows = 0;       // rows under a blob searched for other masks (a hidden foot); 0 = off
+  int side_cols = 0;       // columns beside a blob searched for a nearer object hiding its side; 0 = off
   double split_below = 0;  // solidity under which a blob is also cut at its notches; 0 = off
   double split_depth = 4;  // pixels: the shallowest notch of a cut
 };

@@ -216,6 +216,33 @@ TEST(BlobExtract, FootRowsKeepAWholeObjectStandingOnAnothersTopInTheImage) {
   EXPECT_EQ(yellows(behind, rim), 0);
 }
 
+TEST(BlobExtract, SideColsDropABlobWhoseSideANearerObjectHides) {
+  // A red sliver (columns 143..162, rows 60..109) beside a yellow trashcan (columns 100..139,
+  // rows 40..159) with a 3-column gap (its dark limb): the trashcan's foot is lower, so it is
+  // nearer and the sliver is what it leaves of something behind.
+  cv::Mat red = blank(), yellow = blank();
+  red(cv::Rect(143, 60, 20, 50)).setTo(255);
+  yellow(cv::Rect(100, 40, 40, 120)).setTo(255);
+  const auto reds = [&](json params) {
+    int n = 0;
+    for (const auto& b : extract({{"yellow", yellow}, {"red", red}}, std::move(params))) n += b.color == "red";
+    return n;
+  };
+  EXPECT_EQ(reds(json::object()), 1) << "default: off";
+  EXPECT_EQ(reds({{"side_cols", 4}}), 0);
+  EXPECT_EQ(reds({{"side_cols", 2}}), 1) << "the gap is wider than 2 columns";
+  // The same trashcan ending above the sliver's foot is farther: the sliver is in front of it.
+  yellow = blank();
+  yellow(cv::Rect(100, 20, 40, 80)).setTo(255);
+  EXPECT_EQ(reds({{"side_cols", 4}}), 1);
+  // Beside 24 of the sliver's 50 rows it hides no side (a corner); beside 25, half, it does.
+  yellow = blank();
+  yellow(cv::Rect(100, 86, 40, 74)).setTo(255);
+  EXPECT_EQ(reds({{"side_cols", 4}}), 1);
+  yellow(cv::Rect(100, 85, 40, 1)).setTo(255);
+  EXPECT_EQ(reds({{"side_cols", 4}}), 0);
+}
+
 // Two overlapping rectangles of one colour: a farther one (columns 40..79, rows 20..79) and a
 // nearer one in front of its lower right (columns 60..119, rows 50..129).
 cv::Mat two_objects_of_one_colour() {
