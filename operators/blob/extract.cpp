@@ -179,13 +179,18 @@ struct Found {
   Blobs parts;
 };
 
+// Runs as a 0/255 mask of `size` whose top-left pixel is `origin` (in the runs' coordinates).
+cv::Mat paint_runs(const std::vector<const ComponentRun*>& runs, cv::Size size, cv::Point origin) {
+  cv::Mat m = cv::Mat::zeros(size, CV_8UC1);
+  for (const ComponentRun* r : runs) m.row(r->y - origin.y).colRange(r->s - origin.x, r->e - origin.x).setTo(255);
+  return m;
+}
+
 // The runs of a component as a 0/255 mask of its box grown by a pixel (findContours wants a
 // background border); `origin` is the mask's top-left pixel in the frame.
 cv::Mat region_mask(const std::vector<const ComponentRun*>& runs, const std::array<int, 4>& box, cv::Point& origin) {
   origin = {box[0] - 1, box[1] - 1};
-  cv::Mat region = cv::Mat::zeros(box[3] + 2, box[2] + 2, CV_8UC1);
-  for (const ComponentRun* r : runs) region.row(r->y - origin.y).colRange(r->s - origin.x, r->e - origin.x).setTo(255);
-  return region;
+  return paint_runs(runs, {box[2] + 2, box[3] + 2}, origin);
 }
 
 // Size, box, shape and solidity of a component found in a mask whose top-left pixel is `origin`.
@@ -224,8 +229,7 @@ bool cut_parts(const cv::Mat& region, const cv::Mat& whole, cv::Point origin, in
     for (const auto& r : runs)
       if (r.component == largest) own.push_back(&r);
     Blob b = blob_of(comps[static_cast<size_t>(largest)], own, origin, masks[index].name);
-    cv::Mat piece = cv::Mat::zeros(region.size(), CV_8UC1);
-    for (const ComponentRun* r : own) piece.row(r->y).colRange(r->s, r->e).setTo(255);
+    const cv::Mat piece = paint_runs(own, region.size(), {0, 0});
     std::vector<int> bottom = lowest_pixels(own, {b.bbox[0] - origin.x, b.bbox[1], b.bbox[2], b.bbox[3]});
     for (int& y : bottom)
       if (y >= 0) y += origin.y;
@@ -234,14 +238,13 @@ bool cut_parts(const cv::Mat& region, const cv::Mat& whole, cv::Point origin, in
       return cx >= 0 && cy >= 0 && cx < whole.cols && cy < whole.rows && whole.at<uchar>(cy, cx) != 0 &&
              piece.at<uchar>(cy, cx) == 0;
     };
-    const auto covered = [&](int x, int y) { return rest(x, y) || other_mask_at(masks, index, x, y); };
+    const auto other = [&](int x, int y) { return other_mask_at(masks, index, x, y); };
+    const auto covered = [&](int x, int y) { return rest(x, y) || other(x, y); };
     // On the rest of its blob a part stands behind it whatever the shape: that bottom is the cut.
     if (limits.foot_rows > 0 && (foot_hidden(bottom, b.bbox[0], limits.foot_rows, rest, false) ||
                                  foot_hidden(bottom, b.bbox[0], limits.foot_rows, covered)))
       continue;
-    if (limits.side_cols > 0 && side_hidden(own, origin, b.bbox, limits.side_cols,
-                                            [&](int x, int y) { return other_mask_at(masks, index, x, y); }))
-      continue;
+    if (limits.side_cols > 0 && side_hidden(own, origin, b.bbox, limits.side_cols, other)) continue;
     // A part that is cut again gives way to its own parts: one reading of each piece of the blob.
     const bool again = level + 1 < kCutLevels && *b.solidity < limits.split_below;
     if (!again || !cut_parts(piece, whole, origin, level + 1, masks, index, limits, parts))
@@ -265,12 +268,14 @@ void mask_blobs(const Masks& masks, size_t index, const BlobLimits& limits, Scra
     const int e = limits.edge_margin;
     if (e > 0 && (c.x0 < e || c.y0 < e || c.x1 > m.mask.cols - e || c.y1 > m.mask.rows - e))
       continue;  // cut by the image border: not the object's shape
-    if (limits.foot_rows > 0 && foot_hidden(lowest_pixels(runs_of(scratch, ci), box), box[0], limits.foot_rows,
-                                            [&](int x, int y) { return other_mask_at(masks, index, x, y); }))
-      continue;  // behind something of another colour: its foot is hidden
-    if (limits.side_cols > 0 && side_hidden(runs_of(scratch, ci), {0, 0}, box, limits.side_cols,
-                                            [&](int x, int y) { return other_mask_at(masks, index, x, y); }))
-      continue;  // beside and behind something nearer: its side is hidden
+    if (limits.foot_rows > 0 || limits.side_cols > 0) {
+      const auto runs = runs_of(scratch, ci);
+      const auto other = [&](int x, int y) { return other_mask_at(masks, index, x, y); };
+      if (limits.foot_rows > 0 && foot_hidden(lowest_pixels(runs, box), box[0], limits.foot_rows, other))
+        continue;  // behind something of another colour: its foot is hidden
+      if (limits.side_cols > 0 && side_hidden(runs, {0, 0}, box, limits.side_cols, other))
+        continue;  // beside and behind something nearer: its side is hidden
+    }
     Blob b;
     b.bbox = box;
     b.size = area;
