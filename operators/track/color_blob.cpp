@@ -35,6 +35,7 @@ NodeSpec ColorBlobTracker::spec() {
   return SpecBuilder("track.color_blob", "Tracks the person in a colour mask or probability image; lost/found events.")
       .input(kMasks, "masks", InputMode::trigger, "binary image (color.ncc_model): largest blob", true)
       .input(kImage, "image", InputMode::trigger, "mono8 probability image (color.backproject): mean-shift", true)
+      .input(kFrame, "frame", InputMode::trigger, "with identity: the BGR8 frame of the probability image", true)
       .output(kBlobs, "blobs", "the person as one blob, or an empty list when not found")
       .output(kPerson, "person", "with `person`: the blob with the person's box moved along (empty otherwise)")
       .text("mask", "", "named mask to use; \"\" = the first")
@@ -57,6 +58,8 @@ NodeSpec ColorBlobTracker::spec() {
       .number("occlusion", 0, 0, 1, "a detection with less mass than this × the mean mass is a miss (0 = off)")
       .number("redetect_mass", 0, 0, 1,
               "size region, after person.lost: a detection needs this × the mean mass before the loss (0 = any)")
+      .number("identity", 0, 0, 1,
+              "size region: a detection less like the person than this × its recent similarity is a miss (0 = off)")
       .text("color", "person", "the output blob's color field")
       .param({"region",
               ParamType::any_json,
@@ -85,6 +88,8 @@ void ColorBlobTracker::configure(const Params& p) {
   start_ = parse_region(p.at("region"), "track.color_blob: region");
   fixed_size_ = p.get<std::string>("size") == "region";
   person_ = parse_region(p.at("person"), "track.color_blob: person");
+  identity_.configure(p.get<double>("identity"));
+  if (identity_.enabled() && !fixed_size_) throw ConfigError("track.color_blob: identity needs size \"region\"");
   if (person_ && !start_) throw ConfigError("track.color_blob: person needs a region");
   if (fixed_size_ && !start_) throw ConfigError("track.color_blob: size \"region\" needs a region");
   last_.reset();
@@ -122,14 +127,14 @@ std::optional<Blob> ColorBlobTracker::mean_shift(const cv::Mat& prob) {
     const cv::Point2d c = predicted();
     const double w = std::max(8.0, last_->bbox[2] * window_), h = std::max(8.0, last_->bbox[3] * window_);
     return settle(prob, cv::Rect(cvRound(c.x - w / 2), cvRound(c.y - h / 2), cvRound(w), cvRound(h)) & frame,
-                  occlusion_ * mean_mass_);
+                  occlusion_ * mean_mass_, iterations_);
   }
   if (!last_ && start_ && !(*start_ & frame).empty())
-    return settle(prob, *start_ & frame, 0);  // the first frame: where the model was built
+    return settle(prob, *start_ & frame, 0, iterations_);  // the first frame: where the model was built
   // No track: the largest region of non-zero probability seeds the window.
   auto seed = largest_blob(prob > 0);
   if (!seed) return std::nullopt;
-  return settle(prob, seed_window(*seed, frame), redetect_mass_ * mean_mass_);
+  return settle(prob, seed_window(*seed, frame), redetect_mass_ * mean_mass_, iterations_);
 }
 
 cv::Rect ColorBlobTracker::seed_window(const Blob& seed, const cv::Rect& frame) const {
@@ -138,11 +143,11 @@ cv::Rect ColorBlobTracker::seed_window(const Blob& seed, const cv::Rect& frame) 
   return cv::Rect(cvRound(seed.centroid[0] - w / 2), cvRound(seed.centroid[1] - h / 2), cvRound(w), cvRound(h)) & frame;
 }
 
-std::optional<Blob> ColorBlobTracker::settle(const cv::Mat& prob, cv::Rect window, double min_mass) {
+std::optional<Blob> ColorBlobTracker::settle(const cv::Mat& prob, cv::Rect window, double min_mass, int steps) {
   const cv::Rect frame(0, 0, prob.cols, prob.rows);
   // Mean-shift (cv::meanShift lives in opencv_video, which this library does not link): move the
   // window to the weighted centre of gravity of what it covers until it moves less than a pixel.
-  for (int i = 0; i < iterations_ && !window.empty(); ++i) {
+  for (int i = 0; i < steps && !window.empty(); ++i) {
     const cv::Moments m = cv::moments(prob(window), false);
     if (m.m00 <= 0) return std::nullopt;
     const int dx = cvRound(m.m10 / m.m00 - (window.width - 1) / 2.0);
@@ -175,6 +180,28 @@ std::optional<Blob> ColorBlobTracker::settle(const cv::Mat& prob, cv::Rect windo
   return b;
 }
 
+bool ColorBlobTracker::same_person(Context& ctx, const Blob& b) {
+  if (!identity_.enabled()) return true;
+  const cv::Mat* frame = ctx.in(kFrame);
+  if (!frame || frame->type() != CV_8UC3)
+    throw std::runtime_error("track.color_blob: identity needs the BGR8 frame on the frame input");
+  candidate_ = identity_.measure(*frame, cv::Rect(b.bbox[0], b.bbox[1], b.bbox[2], b.bbox[3]));
+  return identity_.passes(candidate_);
+}
+
+std::optional<Blob> ColorBlobTracker::at_prediction(Context& ctx, const cv::Mat& prob) {
+  // Mean-shift settled on someone else: the window slid off the person (onto a neighbour, or down
+  // its own body onto the legs). The person may still be where the motion predicts; take the
+  // region's box there, without mean-shift steps, if it passes the mass and identity tests.
+  if (!last_ || lost_) return std::nullopt;
+  const cv::Point2d c = predicted();
+  const cv::Rect box(cvRound(c.x - start_->width / 2.0), cvRound(c.y - start_->height / 2.0), start_->width,
+                     start_->height);
+  std::optional<Blob> b = settle(prob, box & cv::Rect(0, 0, prob.cols, prob.rows), occlusion_ * mean_mass_, 0);
+  if (b && !same_person(ctx, *b)) b.reset();
+  return b;
+}
+
 void ColorBlobTracker::detected(Context& ctx, const Blob& b) {
   if (lost_) ctx.emit("person.found", {{"x", b.centroid[0]}, {"y", b.centroid[1]}, {"missed", missed_}});
   if (last_ && !lost_) {
@@ -188,6 +215,8 @@ void ColorBlobTracker::detected(Context& ctx, const Blob& b) {
   last_ = b;
   missed_ = 0;
   lost_ = false;
+  // Clearly seen (not partly hidden, not half on a neighbour): as much colour as usual, or more.
+  identity_.learn(candidate_, mass_ >= mean_mass_);
   mean_mass_ = mean_mass_ > 0 ? 0.9 * mean_mass_ + 0.1 * mass_ : mass_;
   ctx.out(kBlobs, Blobs{b});
   out_person(ctx, b);
@@ -226,6 +255,7 @@ void ColorBlobTracker::missed(Context& ctx) {
 
 void ColorBlobTracker::process(Context& ctx) {
   std::optional<Blob> found;
+  candidate_ = {};
   if (const Masks* masks = ctx.in(kMasks)) {
     const NamedMask* m = nullptr;
     for (const auto& nm : *masks)
@@ -242,6 +272,7 @@ void ColorBlobTracker::process(Context& ctx) {
       throw std::runtime_error("track.color_blob expects a mono8 probability image, got type " +
                                std::to_string(prob->type()));
     found = mean_shift(*prob);
+    if (found && !same_person(ctx, *found)) found = at_prediction(ctx, *prob);  // someone else
   } else {
     return;
   }

@@ -6,6 +6,8 @@
 //           image (image, trigger, optional)  mono8 probability image of color.backproject: the
 //                                             weighted centre of gravity in a search window
 //                                             around the last position, as mean-shift (§4.1.2)
+//           frame (image, trigger, optional)  with `identity`: the BGR8 frame the probability
+//                                             image was computed from
 // Outputs:  blobs (blobs)  per frame the person as one blob (bbox, centroid, size, eccentricity,
 //                          theta, fill; color = `color`), or an empty list when not found
 //           person (blobs) with `person` set: the same blob with the bbox of `person` moved as
@@ -43,6 +45,14 @@
 //                  delays the jump: once lost, the largest region of the colour anywhere is taken,
 //                  however weak; with it a re-detection needs the evidence a tracked detection
 //                  needs (the occlusion fraction), since there is no position to support it
+//           identity (number 0..1, default 0)  size region, with the frame: a detection whose
+//                  appearance (r–g–I histogram of its box in the frame, Bhattacharyya coefficient
+//                  against a reference learnt only while the person is clearly seen) is below this
+//                  fraction of the similarity the person itself has had recently is a miss, as an
+//                  occlusion: the window coasts instead of following a second person of similar
+//                  colour mass, unless the box at the predicted position (no mean-shift step)
+//                  passes both tests; a re-detection must pass it too (0 = off; beyond the
+//                  paper; operators/track/appearance.hpp)
 //           color (string, default "person")  the blob's color field
 //           region (json [x, y, w, h] or [], default [])  probability image: the first search
 //                  window (the startup region the model was built from); [] = search the whole
@@ -60,6 +70,7 @@
 #include <opencv2/core.hpp>
 
 #include "engine/node.hpp"
+#include "operators/track/appearance.hpp"
 
 namespace fovea::ops {
 
@@ -67,6 +78,7 @@ class ColorBlobTracker final : public Node {
  public:
   static constexpr In<Masks> kMasks{0};
   static constexpr In<cv::Mat> kImage{1};
+  static constexpr In<cv::Mat> kFrame{2};
   static constexpr Out<Blobs> kBlobs{0};
   static constexpr Out<Blobs> kPerson{1};
   static NodeSpec spec();
@@ -77,7 +89,9 @@ class ColorBlobTracker final : public Node {
  private:
   std::optional<Blob> largest_blob(const cv::Mat& mask) const;
   std::optional<Blob> mean_shift(const cv::Mat& prob);
-  std::optional<Blob> settle(const cv::Mat& prob, cv::Rect window, double min_mass);
+  bool same_person(Context& ctx, const Blob& b);
+  std::optional<Blob> at_prediction(Context& ctx, const cv::Mat& prob);
+  std::optional<Blob> settle(const cv::Mat& prob, cv::Rect window, double min_mass, int steps);
   cv::Rect seed_window(const Blob& seed, const cv::Rect& frame) const;
   void out_person(Context& ctx, const Blob& b) const;
   cv::Point2d predicted() const;
@@ -89,7 +103,9 @@ class ColorBlobTracker final : public Node {
   double window_ = 1.5, smoothing_ = 1, occlusion_ = 0, redetect_mass_ = 0;
   double mass_ = 0, mean_mass_ = 0;  // the last detection's probability mass, the running mean
   bool motion_ = false;
-  bool fixed_size_ = false;         // size = region
+  bool fixed_size_ = false;      // size = region
+  AppearanceIdentity identity_;  // the `identity` test, and this frame's candidate for it
+  AppearanceIdentity::Candidate candidate_;
   std::optional<cv::Rect> start_;   // the `region` parameter
   std::optional<cv::Rect> person_;  // the `person` parameter
   // Track state: last detection, its velocity (pixels per frame) and the misses since.

@@ -1,6 +1,7 @@
 // track.color_blob: the largest blob's centre of gravity, person.lost after exactly six missed
 // frames (more than lost_frames = 5) and person.found on re-detection, mean-shift on a probability
-// image that keeps its target beside a larger distractor, and the constant-velocity prediction.
+// image that keeps its target beside a larger distractor, the constant-velocity prediction, and the
+// appearance identity test that refuses a second person of the same colour mass.
 
 #include <cmath>
 
@@ -230,6 +231,75 @@ TEST(ColorBlobTracker, RedetectMassRefusesAWeakRegionAfterTheLoss) {
       EXPECT_EQ(count_events(h.all_events(), "person.found"), 1);
     }
   }
+}
+
+}  // namespace
+}  // namespace fovea::testing
+
+namespace fovea::testing {
+namespace {
+
+// The identity scene: person A (a blue shirt) stands at x 50; in frames 5–7 an occluder the
+// colour model does not know hides it, while person B stands 28 px to its right; from frame 8 on
+// both are seen. B lights the probability image as much as A does (its jacket's colour is in the
+// model), but B's box is half blue, half black. Returns the frame and its probability image.
+struct IdentityScene {
+  static constexpr int kA = 50, kB = 78, kY = 60, kHalf = 12;
+  cv::Mat frame, prob;
+};
+
+IdentityScene identity_scene(int i) {
+  IdentityScene s;
+  s.frame = background();
+  s.prob = cv::Mat(s.frame.size(), CV_8UC1, cv::Scalar(0));
+  const cv::Rect a(IdentityScene::kA - IdentityScene::kHalf, IdentityScene::kY - IdentityScene::kHalf, 24, 24);
+  const cv::Rect b(IdentityScene::kB - IdentityScene::kHalf, IdentityScene::kY - IdentityScene::kHalf, 24, 24);
+  const bool hidden = i >= 5 && i <= 7, b_there = i >= 5;
+  if (!hidden) {
+    paint_shirt(s.frame, a, cv::Scalar(170, 70, 40), cv::Scalar(-1), 20 + i);
+    s.prob(a) = i < 5 ? 180 + 5 * i : 200;  // the mass grows at first: clearly seen frames
+  }
+  if (b_there) {
+    paint_shirt(s.frame, b, cv::Scalar(170, 70, 40), cv::Scalar(20, 20, 25), 40 + i);
+    s.prob(b) = 190;
+  }
+  return s;
+}
+
+TEST(ColorBlobTracker, IdentityCoastsPastASecondPersonOfTheSameMass) {
+  // Without the identity test the window slides onto B while A is hidden (B's mass passes the
+  // occlusion test) and stays there; with it B's appearance is refused, the window waits where
+  // A was, and A is taken again when it reappears.
+  for (const double identity : {0.0, 0.9}) {
+    json params = {{"region", {38, 48, 24, 24}},
+                   {"size", "region"},
+                   {"motion", "constant_velocity"},
+                   {"occlusion", 0.5},
+                   {"identity", identity}};
+    NodeHarness h = tracker(params);
+    std::vector<double> xs;
+    for (int i = 0; i < 12; ++i) {
+      const IdentityScene s = identity_scene(i);
+      h.push("image", s.prob);
+      h.push("frame", s.frame);
+      ASSERT_TRUE(h.step()) << h.error();
+      xs.push_back(blobs_of(h).empty() ? -1 : blobs_of(h)[0].centroid[0]);
+    }
+    for (int i = 0; i < 5; ++i)
+      EXPECT_NEAR(xs[i], IdentityScene::kA - 0.5, 1) << "identity " << identity << ", frame " << i;
+    if (identity == 0) {
+      EXPECT_GT(xs[5], IdentityScene::kB - 4) << "slid onto B";
+      EXPECT_GT(xs[11], IdentityScene::kB - 6) << "and kept B";
+    } else {
+      for (int i = 5; i <= 7; ++i) EXPECT_EQ(xs[i], -1) << "B refused, coasting; frame " << i;
+      for (int i = 8; i < 12; ++i) EXPECT_NEAR(xs[i], IdentityScene::kA, 4) << "A again; frame " << i;
+      EXPECT_TRUE(h.all_events().empty()) << "three misses are no loss";
+    }
+  }
+  EXPECT_THROW(tracker({{"region", {38, 48, 24, 24}}, {"identity", 0.9}}), std::exception);  // needs size region
+  NodeHarness no_frame = tracker({{"region", {38, 48, 24, 24}}, {"size", "region"}, {"identity", 0.9}});
+  no_frame.push("image", identity_scene(0).prob);
+  EXPECT_FALSE(no_frame.step());  // the identity test needs the colour frame
 }
 
 }  // namespace
