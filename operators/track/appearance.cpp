@@ -1,5 +1,6 @@
 #include "operators/track/appearance.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "operators/color/histogram_model.hpp"
@@ -15,8 +16,9 @@ double bhattacharyya_coefficient(const cv::Mat& a, const cv::Mat& b) {
   return sum;
 }
 
-void AppearanceIdentity::configure(double fraction) {
+void AppearanceIdentity::configure(double fraction, double sampling) {
   fraction_ = fraction;
+  sampling_ = sampling;
   reference_.release();
   mean_.reset();
 }
@@ -36,19 +38,31 @@ AppearanceIdentity::Candidate AppearanceIdentity::measure(const cv::Mat& bgr, co
     for (int x = 0; x < index.cols; ++x)
       if (row[x] >= 0) ++h[row[x]], ++n;
   }
+  c.pixels = n;
   if (n > 0) c.hist /= n;
   if (!reference_.empty()) c.similarity = bhattacharyya_coefficient(c.hist, reference_);
   return c;
 }
 
-bool AppearanceIdentity::passes(const Candidate& c) const {
-  return !enabled() || !mean_ || c.similarity >= fraction_ * *mean_;
+bool AppearanceIdentity::passes(const Candidate& c) const { return passes_ratio(c) && passes_sampling(c); }
+
+bool AppearanceIdentity::passes_ratio(const Candidate& c) const {
+  return fraction_ <= 0 || !mean_ || c.similarity >= fraction_ * *mean_;
+}
+
+bool AppearanceIdentity::passes_sampling(const Candidate& c) const {
+  if (sampling_ <= 0 || reference_.empty()) return true;
+  if (c.pixels == 0) return false;  // a black box has no appearance to be the person's
+  const double expected = (reference_bins_ - 1) / 8.0 * (1.0 / c.pixels + 1.0 / reference_pixels_);
+  return 1 - c.similarity <= sampling_ * expected;
 }
 
 void AppearanceIdentity::learn(const Candidate& c, bool clear) {
   if (!enabled() || c.hist.empty()) return;
   if (reference_.empty()) {
     reference_ = c.hist.clone();  // the startup region: the person by definition
+    reference_pixels_ = std::max(c.pixels, 1);
+    reference_bins_ = std::max(cv::countNonZero(reference_), 2);
     return;
   }
   // The yardstick follows every accepted detection: it is what "recently" means, and a slow

@@ -22,6 +22,17 @@
 //     from clear detections only, it was never learnt on real tracks, whose mass falls from the
 //     startup frame on: docs/person-following-eval.md, fourth round);
 //   * a candidate passes when BC ≥ fraction · μ (always while μ is unknown: the second frame).
+// The alternative yardstick (`sampling`, docs/person-following-eval.md, fifth round) needs no
+// history, so the first frames of a track are judged like the later ones: if the candidate's n
+// pixels and the reference's n_r were drawn independently from one distribution over B bins,
+// 8 · (1 − BC) / (1/n + 1/n_r) would be approximately χ² with B − 1 degrees of freedom (the
+// Hellinger distance's delta-method expansion), so E[1 − BC] = (B − 1)/8 · (1/n + 1/n_r). The pixels
+// of a box are not independent (neighbours share a colour, the box shifts over the person), and
+// the target's own 1 − BC is one to two orders of magnitude above that expectation; `sampling` is
+// the multiple of it beyond which a candidate is someone else. Its scale still follows the box: a
+// small box with many bins (PETS09-S2L1: n ≈ 480, B ≈ 17) varies more by chance than a large one
+// with few (TUD-Campus: n ≈ 1900, B ≈ 5). n_r and B are the startup detection's (the reference's
+// first sample); B counts at least two bins, so a one-colour reference still allows some change.
 // A fixed threshold against the startup appearance fails on real sequences (persons turn, the
 // light changes along the path; docs/person-following-eval.md, third round).
 
@@ -40,11 +51,13 @@ class AppearanceIdentity {
   struct Candidate {
     cv::Mat hist;  // CV_64F, 1 × kBins² · kIntensityBins, sums to 1 (all 0 for a black box)
     double similarity = 1;
+    int pixels = 0;  // pixels counted (R + G + B > 0)
   };
 
-  // fraction 0 = off: every candidate passes and nothing is learnt.
-  void configure(double fraction);
-  bool enabled() const { return fraction_ > 0; }
+  // fraction: the ratio test (0 = off); sampling: the multiple of the sampling expectation
+  // (0 = off). A candidate must pass every test that is on; both off: nothing is measured or learnt.
+  void configure(double fraction, double sampling = 0);
+  bool enabled() const { return fraction_ > 0 || sampling_ > 0; }
 
   Candidate measure(const cv::Mat& bgr, const cv::Rect& box) const;
   bool passes(const Candidate& c) const;
@@ -53,8 +66,12 @@ class AppearanceIdentity {
   void learn(const Candidate& c, bool clear);
 
  private:
-  double fraction_ = 0;
+  bool passes_ratio(const Candidate& c) const;
+  bool passes_sampling(const Candidate& c) const;
+
+  double fraction_ = 0, sampling_ = 0;
   cv::Mat reference_;
+  int reference_pixels_ = 0, reference_bins_ = 0;  // of the startup sample
   std::optional<double> mean_;
 };
 

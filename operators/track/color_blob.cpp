@@ -60,6 +60,9 @@ NodeSpec ColorBlobTracker::spec() {
               "size region, after person.lost: a detection needs this × the mean mass before the loss (0 = any)")
       .number("identity", 0, 0, 1,
               "size region: a detection less like the person than this × its recent similarity is a miss (0 = off)")
+      .number("identity_sampling", 0, 0, 1e6,
+              "size region: a detection less like the person than this × the sampling expectation of 1 − BC is a "
+              "miss (0 = off)")
       .text("color", "person", "the output blob's color field")
       .param({"region",
               ParamType::any_json,
@@ -88,8 +91,9 @@ void ColorBlobTracker::configure(const Params& p) {
   start_ = parse_region(p.at("region"), "track.color_blob: region");
   fixed_size_ = p.get<std::string>("size") == "region";
   person_ = parse_region(p.at("person"), "track.color_blob: person");
-  identity_.configure(p.get<double>("identity"));
-  if (identity_.enabled() && !fixed_size_) throw ConfigError("track.color_blob: identity needs size \"region\"");
+  identity_.configure(p.get<double>("identity"), p.get<double>("identity_sampling"));
+  if (identity_.enabled() && !fixed_size_)
+    throw ConfigError("track.color_blob: identity and identity_sampling need size \"region\"");
   if (person_ && !start_) throw ConfigError("track.color_blob: person needs a region");
   if (fixed_size_ && !start_) throw ConfigError("track.color_blob: size \"region\" needs a region");
   last_.reset();

@@ -53,6 +53,13 @@
 //                  colour mass, unless the box at the predicted position (no mean-shift step)
 //                  passes both tests; a re-detection must pass it too (0 = off; beyond the
 //                  paper; operators/track/appearance.hpp)
+//           identity_sampling (number 0..1e6, default 0)  size region, with the frame: the same
+//                  appearance test with another yardstick: a detection whose dissimilarity
+//                  1 − BC exceeds this multiple of what sampling its and the startup detection's
+//                  pixels from one distribution would give, (B − 1)/8 · (1/n + 1/n_start) (B: the
+//                  startup histogram's occupied bins), is someone else; no history is needed, so
+//                  the first frames of a track are judged like the others. Combined with
+//                  `identity`, a detection must pass both (0 = off; operators/track/appearance.hpp)
 //           color (string, default "person")  the blob's color field
 //           region (json [x, y, w, h] or [], default [])  probability image: the first search
 //                  window (the startup region the model was built from); [] = search the whole

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "operators/track/appearance.hpp"
 #include "person_test_support.hpp"
 
 namespace fovea::testing {
@@ -268,14 +269,15 @@ IdentityScene identity_scene(int i) {
 
 TEST(ColorBlobTracker, IdentityCoastsPastASecondPersonOfTheSameMass) {
   // Without the identity test the window slides onto B while A is hidden (B's mass passes the
-  // occlusion test) and stays there; with it B's appearance is refused, the window waits where
-  // A was, and A is taken again when it reappears.
-  for (const double identity : {0.0, 0.9}) {
-    json params = {{"region", {38, 48, 24, 24}},
-                   {"size", "region"},
-                   {"motion", "constant_velocity"},
-                   {"occlusion", 0.5},
-                   {"identity", identity}};
+  // occlusion test) and stays there; with it (the ratio yardstick, or the sampling one) B's
+  // appearance is refused, the window waits where A was, and A is taken again when it reappears.
+  struct Setting {
+    double identity, sampling;
+  };
+  for (const auto [identity, sampling] : {Setting{0, 0}, Setting{0.9, 0}, Setting{0, 100}}) {
+    SCOPED_TRACE("identity " + std::to_string(identity) + ", identity_sampling " + std::to_string(sampling));
+    json params = {{"region", {38, 48, 24, 24}}, {"size", "region"},     {"motion", "constant_velocity"},
+                   {"occlusion", 0.5},           {"identity", identity}, {"identity_sampling", sampling}};
     NodeHarness h = tracker(params);
     std::vector<double> xs;
     for (int i = 0; i < 12; ++i) {
@@ -285,9 +287,8 @@ TEST(ColorBlobTracker, IdentityCoastsPastASecondPersonOfTheSameMass) {
       ASSERT_TRUE(h.step()) << h.error();
       xs.push_back(blobs_of(h).empty() ? -1 : blobs_of(h)[0].centroid[0]);
     }
-    for (int i = 0; i < 5; ++i)
-      EXPECT_NEAR(xs[i], IdentityScene::kA - 0.5, 1) << "identity " << identity << ", frame " << i;
-    if (identity == 0) {
+    for (int i = 0; i < 5; ++i) EXPECT_NEAR(xs[i], IdentityScene::kA - 0.5, 1) << "frame " << i;
+    if (identity == 0 && sampling == 0) {
       EXPECT_GT(xs[5], IdentityScene::kB - 4) << "slid onto B";
       EXPECT_GT(xs[11], IdentityScene::kB - 6) << "and kept B";
     } else {
@@ -297,9 +298,50 @@ TEST(ColorBlobTracker, IdentityCoastsPastASecondPersonOfTheSameMass) {
     }
   }
   EXPECT_THROW(tracker({{"region", {38, 48, 24, 24}}, {"identity", 0.9}}), std::exception);  // needs size region
+  EXPECT_THROW(tracker({{"region", {38, 48, 24, 24}}, {"identity_sampling", 100}}), std::exception);
   NodeHarness no_frame = tracker({{"region", {38, 48, 24, 24}}, {"size", "region"}, {"identity", 0.9}});
   no_frame.push("image", identity_scene(0).prob);
   EXPECT_FALSE(no_frame.step());  // the identity test needs the colour frame
+}
+
+}  // namespace
+}  // namespace fovea::testing
+
+namespace fovea::testing {
+namespace {
+
+// n pixels, each one of `colours` (BGR, each in its own r–g–I bin) with equal probability.
+cv::Mat draw_pixels(const std::vector<cv::Vec3b>& colours, int n, cv::RNG& rng) {
+  cv::Mat m(1, n, CV_8UC3);
+  for (int i = 0; i < n; ++i) m.at<cv::Vec3b>(0, i) = colours[rng.uniform(0, static_cast<int>(colours.size()))];
+  return m;
+}
+
+TEST(AppearanceIdentity, SamplingYardstickIsTheExpectedDissimilarityOfTwoSamples) {
+  // The sampling yardstick's premise: two samples of n and m independent pixels from one
+  // distribution over B bins have E[1 − BC] ≈ (B − 1)/8 · (1/n + 1/m). Measured over 300 pairs
+  // (fixed seed): the mean is within 10 % of that, and at sampling = 1 about as many pairs pass
+  // as fail (the threshold is the mean of a skewed, χ²-like spread: somewhat more pass).
+  const std::vector<cv::Vec3b> colours = {{200, 30, 30},   {30, 200, 30}, {30, 30, 200},
+                                          {100, 100, 100}, {20, 20, 20},  {30, 200, 200}};
+  constexpr int kPairs = 300, kN = 400, kM = 600;
+  cv::RNG rng(5);
+  double sum = 0;
+  int passed = 0;
+  for (int i = 0; i < kPairs; ++i) {
+    ops::AppearanceIdentity id;
+    id.configure(0, 1);
+    const cv::Mat reference = draw_pixels(colours, kM, rng), sample = draw_pixels(colours, kN, rng);
+    id.learn(id.measure(reference, {0, 0, kM, 1}), true);
+    const ops::AppearanceIdentity::Candidate c = id.measure(sample, {0, 0, kN, 1});
+    ASSERT_EQ(c.pixels, kN);
+    sum += 1 - c.similarity;
+    passed += id.passes(c);
+  }
+  const double expected = (static_cast<double>(colours.size()) - 1) / 8.0 * (1.0 / kN + 1.0 / kM);
+  EXPECT_NEAR(sum / kPairs, expected, 0.1 * expected);
+  EXPECT_GT(passed, kPairs * 0.45);
+  EXPECT_LT(passed, kPairs * 0.75);
 }
 
 }  // namespace
