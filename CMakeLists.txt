@@ -68,7 +68,7 @@ fovea_warnings(fovea_operators)
 # like the renderer below: `fovea eval-track` and the ASan tests run them over hundreds of frames.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(operators/track/hausdorff.cpp operators/edge/canny.cpp operators/color/threshold.cpp
-    operators/blob/extract.cpp operators/blob/run_components.cpp PROPERTIES COMPILE_OPTIONS "-O2")
+    operators/blob/extract.cpp operators/blob/hull.cpp operators/blob/run_components.cpp PROPERTIES COMPILE_OPTIONS "-O2")
 endif()
 # color.threshold's wider kernels (operators/color/threshold_kernel.hpp), chosen at run time; on
 # other processors they compile to stubs and the baseline kernel runs.

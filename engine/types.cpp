@@ -17,11 +17,11 @@ json to_json(const Pose& p) {
 }
 
 json to_json(const Blob& b) {
-  json j = {{"bbox", b.bbox},     {"centroid", b.centroid}, {"size", b.size},
-            {"eccentricity", b.eccentricity}, {"theta", b.theta}, {"fill", b.fill},
-            {"color", b.color}};
+  json j = {{"bbox", b.bbox},   {"centroid", b.centroid}, {"size", b.size},  {"eccentricity", b.eccentricity},
+            {"theta", b.theta}, {"fill", b.fill},         {"color", b.color}};
   if (b.realsize) j["realsize"] = *b.realsize;
   if (b.solidity) j["solidity"] = *b.solidity;
+  if (b.notch) j["notch"] = *b.notch;
   if (b.part_of) j["part_of"] = *b.part_of;
   return j;
 }
@@ -37,26 +37,29 @@ json to_json(const Object& o) {
 }
 
 json to_json(const PtuState& s) {
-  return {{"pan", s.pan}, {"tilt", s.tilt}, {"pan_speed", s.pan_speed}, {"tilt_speed", s.tilt_speed},
+  return {{"pan", s.pan},       {"tilt", s.tilt},        {"pan_speed", s.pan_speed}, {"tilt_speed", s.tilt_speed},
           {"moving", s.moving}, {"at_limit", s.at_limit}};
 }
 
 json to_json(const PtuCmd& c) {
-  const char* mode = c.mode == PtuCmd::Mode::absolute ? "absolute" : c.mode == PtuCmd::Mode::relative ? "relative" : "velocity";
+  const char* mode = c.mode == PtuCmd::Mode::absolute   ? "absolute"
+                     : c.mode == PtuCmd::Mode::relative ? "relative"
+                                                        : "velocity";
   return {{"mode", mode}, {"pan", c.pan}, {"tilt", c.tilt}};
 }
 
-json to_json(const BasePose& p) {
-  return {{"x", p.x}, {"y", p.y}, {"heading", p.heading}, {"v", p.v}, {"w", p.w}};
-}
+json to_json(const BasePose& p) { return {{"x", p.x}, {"y", p.y}, {"heading", p.heading}, {"v", p.v}, {"w", p.w}}; }
 
 json to_json(const Twist& t) { return {{"v", t.v}, {"w", t.w}}; }
 
 json to_json(const Scan& s) {
   json ranges = json::array();
   for (float r : s.ranges) ranges.push_back(std::isfinite(r) ? json(r) : json(nullptr));  // JSON has no inf
-  return {{"angle_min", s.angle_min}, {"angle_increment", s.angle_increment}, {"range_min", s.range_min},
-          {"range_max", s.range_max}, {"ranges", ranges}};
+  return {{"angle_min", s.angle_min},
+          {"angle_increment", s.angle_increment},
+          {"range_min", s.range_min},
+          {"range_max", s.range_max},
+          {"ranges", ranges}};
 }
 
 json to_json(const Goal& g) {
@@ -96,7 +99,9 @@ json image_json(const void* v) {
 json masks_json(const void* v) {
   json out = json::array();
   for (const auto& m : *static_cast<const Masks*>(v)) {
-    out.push_back({{"name", m.name}, {"width", m.mask.cols}, {"height", m.mask.rows},
+    out.push_back({{"name", m.name},
+                   {"width", m.mask.cols},
+                   {"height", m.mask.rows},
                    {"pixels", m.mask.empty() ? 0 : cv::countNonZero(m.mask)}});
   }
   return out;
@@ -127,7 +132,8 @@ const PortType kAny{"any", any_json, "accepts every type"};
 
 // Names reserved for the robot's types (DESIGN §2); their C++ values arrive with the issues that
 // need them, but graphs may already name them in port declarations of plugins.
-const PortType kObjects{"objects", objects_json, "classified objects: blob features plus type, pos3d, distance, pos2d, id"};
+const PortType kObjects{"objects", objects_json,
+                        "classified objects: blob features plus type, pos3d, distance, pos2d, id"};
 const PortType kTrack{"track", any_json, "a tracked target"};
 const PortType kHeading{"heading", any_json, "a direction (rad)"};
 const PortType kDistance{"distance", any_json, "a distance (m)"};
@@ -158,10 +164,9 @@ const PortType& PortTraits<Scan>::type() { return kScan; }
 const PortType& PortTraits<Goal>::type() { return kGoal; }
 
 const std::vector<const PortType*>& all_port_types() {
-  static const std::vector<const PortType*> all{&kImage,   &kMask,     &kBlobs,   &kObjects,
-                                                &kTrack,   &kHeading,  &kDistance, &kPtuState,
-                                                &kPtuCmd,  &kBasePose, &kTwist,   &kScan,
-                                                &kGoal,    &kText,     &kJson,    &kAny};
+  static const std::vector<const PortType*> all{&kImage,    &kMask,     &kBlobs,  &kObjects,  &kTrack, &kHeading,
+                                                &kDistance, &kPtuState, &kPtuCmd, &kBasePose, &kTwist, &kScan,
+                                                &kGoal,     &kText,     &kJson,   &kAny};
   return all;
 }
 

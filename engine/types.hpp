@@ -39,16 +39,17 @@ using Masks = std::vector<NamedMask>;
 
 // `blobs`: connected regions with the paper's features (DESIGN §13).
 struct Blob {
-  std::array<int, 4> bbox{};        // x, y, w, h (the paper's boundingbox)
+  std::array<int, 4> bbox{};  // x, y, w, h (the paper's boundingbox)
   std::array<double, 2> centroid{};
-  double size = 0;                  // pixels
-  double eccentricity = 1;          // major/minor axis ratio, 1 = round
-  double theta = 0;                 // major-axis angle (rad)
-  double fill = 1;                  // bounding-box area / size, >= 1
+  double size = 0;          // pixels
+  double eccentricity = 1;  // major/minor axis ratio, 1 = round
+  double theta = 0;         // major-axis angle (rad)
+  double fill = 1;          // bounding-box area / size, >= 1
   std::string color;
-  std::optional<double> realsize;   // m², when the frame has a pose and intrinsics
-  std::optional<double> solidity;   // size / convex hull area of its pixels, <= 1 (blob.extract)
-  std::optional<int> part_of;       // a part cut from the blob at this index of the same list
+  std::optional<double> realsize;  // m², when the frame has a pose and intrinsics
+  std::optional<double> solidity;  // size / convex hull area of its pixels, <= 1 (blob.extract)
+  std::optional<double> notch;     // deepest notch of the outline / sqrt(size), >= 0 (blob.extract)
+  std::optional<int> part_of;      // a part cut from the blob at this index of the same list
 };
 using Blobs = std::vector<Blob>;
 json to_json(const Blob& b);
@@ -58,12 +59,12 @@ json to_json(const Blob& b);
 struct Object : Blob {
   Object() = default;
   Object(Blob blob, std::string kind) : Blob(std::move(blob)), type(std::move(kind)) {}
-  std::string type;                          // ball, trashcan, ... (graphs/models/objects.json)
+  std::string type;                            // ball, trashcan, ... (graphs/models/objects.json)
   std::optional<std::array<double, 3>> pos3d;  // floor point under the object, world frame (m):
-                                             // odometry when the frame had a base pose, else base
-  std::optional<double> distance;            // depth of pos3d along the camera's optical axis (m)
+                                               // odometry when the frame had a base pose, else base
+  std::optional<double> distance;              // depth of pos3d along the camera's optical axis (m)
   std::optional<std::array<double, 2>> pos2d;  // bearing (rad, > 0 left), range (m) in the base frame
-  std::optional<std::string> id;             // "obj-7", given by objects.database
+  std::optional<std::string> id;               // "obj-7", given by objects.database
 };
 using Objects = std::vector<Object>;
 // A blob's JSON form plus "type", and "pos3d", "distance", "pos2d" ([bearing, range]), "id" when set.
@@ -138,10 +139,10 @@ json to_json(const Goal& g);
 // A handle to "any packet": used by nodes whose ports accept every type.
 struct AnyPacket {};
 
-#define FOVEA_PORT_TRAITS(T)                   \
-  template <>                                  \
-  struct PortTraits<T> {                       \
-    static const PortType& type();             \
+#define FOVEA_PORT_TRAITS(T)       \
+  template <>                      \
+  struct PortTraits<T> {           \
+    static const PortType& type(); \
   };
 FOVEA_PORT_TRAITS(cv::Mat)
 FOVEA_PORT_TRAITS(Masks)

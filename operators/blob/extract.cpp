@@ -9,6 +9,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "operators/blob/hull.hpp"
 #include "operators/blob/run_components.hpp"
 #include "operators/blob/split.hpp"
 #include "robot/camera_geometry.hpp"
@@ -33,22 +34,6 @@ void set_shape(Blob& b, const RunComponent& m) {
   b.theta = (mu11 == 0 && mu20 == mu02) ? 0.0 : 0.5 * std::atan2(2 * mu11, mu20 - mu02);
   if (b.theta <= -std::numbers::pi / 2) b.theta += std::numbers::pi;
   b.fill = static_cast<double>(b.bbox[2]) * b.bbox[3] / n;
-}
-
-// The convex hull's area of a component's pixels taken as unit squares: the hull of the outer
-// corners of each row's leftmost and rightmost pixel (its runs come row by row).
-double hull_area(const std::vector<const ComponentRun*>& runs) {
-  std::vector<cv::Point> corners;
-  corners.reserve(4 * runs.size());
-  for (size_t k = 0; k < runs.size();) {
-    const int y = runs[k]->y, left = runs[k]->s;
-    int right = runs[k]->e;
-    for (; k < runs.size() && runs[k]->y == y; ++k) right = std::max(right, runs[k]->e);
-    corners.insert(corners.end(), {{left, y}, {right, y}, {left, y + 1}, {right, y + 1}});
-  }
-  std::vector<cv::Point> hull;
-  cv::convexHull(corners, hull);
-  return cv::contourArea(hull);
 }
 
 // Per column of the box [x, y, w, h], the component's lowest pixel there (−1: none).
@@ -203,8 +188,15 @@ Blob blob_of(const RunComponent& c, const std::vector<const ComponentRun*>& runs
   set_shape(b, c);  // the moments are translation-invariant but the centroid
   b.centroid[0] += origin.x;
   b.centroid[1] += origin.y;
-  b.solidity = b.size / hull_area(runs);
+  const HullShape hull = hull_shape(runs, {c.x0, c.y0, c.x1 - c.x0, c.y1 - c.y0});
+  b.solidity = b.size / hull.area;
+  b.notch = hull.notch / std::sqrt(b.size);
   return b;
+}
+
+// Whether a blob looks like two objects of one colour: not solid, or with a deep notch.
+bool to_cut(const Blob& b, const BlobLimits& limits) {
+  return *b.solidity < limits.split_below || (limits.split_notch > 0 && *b.notch >= limits.split_notch);
 }
 
 // Cuts `region` (one blob's pixels, or a part of them; a mask whose top-left pixel is `origin`)
@@ -246,7 +238,7 @@ bool cut_parts(const cv::Mat& region, const cv::Mat& whole, cv::Point origin, in
       continue;
     if (limits.side_cols > 0 && side_hidden(own, origin, b.bbox, limits.side_cols, other)) continue;
     // A part that is cut again gives way to its own parts: one reading of each piece of the blob.
-    const bool again = level + 1 < kCutLevels && *b.solidity < limits.split_below;
+    const bool again = level + 1 < kCutLevels && to_cut(b, limits);
     if (!again || !cut_parts(piece, whole, origin, level + 1, masks, index, limits, parts))
       parts.push_back(std::move(b));
   }
@@ -291,7 +283,7 @@ void mask_blobs(const Masks& masks, size_t index, const BlobLimits& limits, Scra
   for (const auto& [coarse, ci] : kept) {
     const auto runs = runs_of(scratch, ci);
     Found f{blob_of(scratch.components[ci], runs, {0, 0}, m.name), index, {}};
-    if (*f.blob.solidity < limits.split_below) {
+    if (to_cut(f.blob, limits)) {
       cv::Point origin;
       const cv::Mat region = region_mask(runs, f.blob.bbox, origin);
       cut_parts(region, region, origin, 0, masks, index, limits, f.parts);
@@ -329,8 +321,9 @@ Blobs extract_blobs(const Masks& masks, const BlobLimits& limits) {
 }
 
 NodeSpec BlobExtract::spec() {
-  return SpecBuilder("blob.extract",
-                     "Connected regions of masks with size, bbox, centroid, eccentricity, theta, fill, solidity.")
+  return SpecBuilder(
+             "blob.extract",
+             "Connected regions of masks with size, bbox, centroid, eccentricity, theta, fill, solidity, notch.")
       .input(kMasks, "masks", InputMode::trigger, "named 0/255 masks")
       .output(kBlobs, "blobs", "blobs of every mask, largest first")
       .integer("min_size", 20, 1, {}, "smallest blob kept (pixels)", true)
@@ -352,6 +345,8 @@ NodeSpec BlobExtract::spec() {
               "also cut blobs with solidity below this at their notches (two overlapping objects of one colour); "
               "the parts follow the blobs with part_of; 0 = off",
               true)
+      .number("split_notch", 0, 0, {},
+              "also cut blobs whose notch (deepest notch / sqrt(size)) is at least this; 0 = off", true)
       .number("split_depth", 4, 1, {}, "shallowest notch a cut starts at (pixels)", true)
       .choice("connectivity", "8", {"4", "8"}, "pixel neighbourhood of a region")
       .path("robot", "", "robot description for realsize (graphs/robots/b21.json); \"\" = no realsize")
@@ -366,6 +361,7 @@ void BlobExtract::update(const Params& p) {
   limits_.foot_rows = p.get<int>("foot_rows");
   limits_.side_cols = p.get<int>("side_cols");
   limits_.split_below = p.get<double>("split_solidity");
+  limits_.split_notch = p.get<double>("split_notch");
   limits_.split_depth = p.get<double>("split_depth");
 }
 

@@ -35,6 +35,10 @@
 //                        behind the nearer one); a part still below the solidity is cut again and
 //                        gives way to its parts (at most three levels).
 //                        The classifier names a part only when it names nothing of its blob
+//           split_notch  (number ≥ 0, default 0 = off, dynamic)  a blob whose notch (below) is at
+//                        least this is cut as well: two objects of one colour that overlap little
+//                        are solid enough as one blob, but the notch where their outlines meet is
+//                        deep for their size
 //           split_depth  (number px ≥ 1, default 4, dynamic)  the shallowest notch a cut starts at
 //           connectivity (4|8, default 8)
 //           robot        (path, default "")  robot description (graphs/robots/b21.json): with
@@ -55,6 +59,11 @@
 //   rectangle, ≈ 1 for a disc), beyond the paper: two objects of one colour that overlap in the
 //   image give one blob with notches where their outlines meet, which the classifier must not
 //   take for one larger object (two trashcans side by side are not a balloon);
+// * notch = the depth (pixels) of the outline's deepest notch under the convex hull, over √N
+//   (0 for a rectangle, under 1/√N for a disc's raster; beyond the paper). The outline is read
+//   from its four sides (each row's outer ends, each column's top and bottom), so holes inside the
+//   blob (a trashcan's dark rim band) are no notches. A sphere's image has none: a ball merged with
+//   an object of its colour, or two cylinders that overlap little (solidity near 1), has one;
 // * realsize (m²) = N · pixel_area_at(d): the area the blob covers on a plane facing the camera at
 //   the depth d of the floor point seen by the blob's bottom-centre pixel (where an object resting
 //   on the floor touches it). Absent without a robot, without a tilt in the frame's pose, or when
@@ -80,6 +89,7 @@ struct BlobLimits {
   int foot_rows = 0;       // rows under a blob searched for other masks (a hidden foot); 0 = off
   int side_cols = 0;       // columns beside a blob searched for a nearer object hiding its side; 0 = off
   double split_below = 0;  // solidity under which a blob is also cut at its notches; 0 = off
+  double split_notch = 0;  // notch from which a blob is also cut; 0 = off
   double split_depth = 4;  // pixels: the shallowest notch of a cut
 };
 

@@ -11,9 +11,10 @@ namespace fovea {
 
 const std::vector<std::pair<const char*, Feature>>& feature_names() {
   static const std::vector<std::pair<const char*, Feature>> names{
-      {"size", Feature::size},   {"realsize", Feature::realsize}, {"eccentricity", Feature::eccentricity},
-      {"fill", Feature::fill},   {"theta", Feature::theta},       {"width", Feature::width},
-      {"height", Feature::height}, {"aspect", Feature::aspect}, {"solidity", Feature::solidity}};
+      {"size", Feature::size},     {"realsize", Feature::realsize}, {"eccentricity", Feature::eccentricity},
+      {"fill", Feature::fill},     {"theta", Feature::theta},       {"width", Feature::width},
+      {"height", Feature::height}, {"aspect", Feature::aspect},     {"solidity", Feature::solidity},
+      {"notch", Feature::notch}};
   return names;
 }
 
@@ -36,6 +37,7 @@ std::optional<double> feature_value(const Blob& b, Feature f) {
       if (b.bbox[2] <= 0) return std::nullopt;
       return static_cast<double>(b.bbox[3]) / b.bbox[2];
     case Feature::solidity: return b.solidity;
+    case Feature::notch: return b.notch;
   }
   return std::nullopt;
 }
@@ -61,7 +63,8 @@ bool ObjectModel::fits(const Blob& blob, double tilt) const {
     const Interval b = table.at(tilt);
     if (feature == Feature::theta) {
       // Fold the axis angle into [min, min + π): the same axis in any of its two directions.
-      const double folded = b.min + std::fmod(std::fmod(*v - b.min, std::numbers::pi) + std::numbers::pi, std::numbers::pi);
+      const double folded =
+          b.min + std::fmod(std::fmod(*v - b.min, std::numbers::pi) + std::numbers::pi, std::numbers::pi);
       if (folded > b.max) return false;
     } else if (*v < b.min || *v > b.max) {
       return false;
@@ -101,8 +104,8 @@ BoundsTable read_table(const JsonReader& r, const json& rows, const std::string&
     if (row.bounds.min > row.bounds.max)
       r.error(rp + "/min", "min " + std::to_string(row.bounds.min) + " is above max " + std::to_string(row.bounds.max));
     if (!t.rows.empty() && row.tilt <= t.rows.back().tilt)
-      r.error(rp + "/tilt", "tilts must increase strictly down the table (" + std::to_string(row.tilt) +
-                                " after " + std::to_string(t.rows.back().tilt) + ")");
+      r.error(rp + "/tilt", "tilts must increase strictly down the table (" + std::to_string(row.tilt) + " after " +
+                                std::to_string(t.rows.back().tilt) + ")");
     t.rows.push_back(row);
   }
   return t;
@@ -118,14 +121,15 @@ void read_model(const JsonReader& r, const json& j, const std::string& ptr, Mode
         const json& c = (*colors)[i];
         if (!c.is_string() || !base.knows_color(c.get<std::string>()))
           r.error(ptr + "/colors/" + std::to_string(i), "is not a colour of /colors (or \"nocolor\")");
-        else
-          m.colors.push_back(c.get<std::string>());
+        else m.colors.push_back(c.get<std::string>());
       }
   }
   const json* features = r.field(j, ptr, "features", false);
   if (!features) return;
   const std::string fp = ptr + "/features";
-  if (!r.object(*features, fp, {"size", "realsize", "eccentricity", "fill", "theta", "width", "height", "aspect", "solidity"}))
+  if (!r.object(
+          *features, fp,
+          {"size", "realsize", "eccentricity", "fill", "theta", "width", "height", "aspect", "solidity", "notch"}))
     return;
   if (features->empty()) r.error(fp, "a model must bound at least one feature (colour alone never decides)");
   for (const auto& [name, feature] : feature_names())
@@ -202,13 +206,12 @@ std::vector<ObjectRequest> read_object_list(const json& list, const ModelBase& b
     ObjectRequest q{r.string(list[i], ptr, "type", std::string(kNoType)),
                     r.string(list[i], ptr, "color", std::string(kNoColor))};
     if (q.type != kNoType && !base.find(q.type))
-      r.error(ptr + "/type", "\"" + q.type + "\" is not a type of " + base.file + " (" + known_list(base) + ", or notype)");
-    else if (!base.knows_color(q.color))
-      r.error(ptr + "/color", "\"" + q.color + "\" is not a colour of " + base.file);
+      r.error(ptr + "/type",
+              "\"" + q.type + "\" is not a type of " + base.file + " (" + known_list(base) + ", or notype)");
+    else if (!base.knows_color(q.color)) r.error(ptr + "/color", "\"" + q.color + "\" is not a colour of " + base.file);
     else if (q.type != kNoType && q.color != kNoColor && !base.find(q.type)->has_color(q.color))
       r.error(ptr + "/color", "a " + q.type + " is never " + q.color + " in " + base.file);
-    else
-      out.push_back(q);
+    else out.push_back(q);
   }
   return out;
 }

@@ -294,6 +294,22 @@ TEST(BlobExtract, SplitLeavesSolidBlobsAndIsOffByDefault) {
   EXPECT_EQ(extract({{"blue", m}}, {{"split_solidity", 0.95}, {"split_depth", 40}}).size(), 2u) << "no notch that deep";
 }
 
+TEST(BlobExtract, SplitNotchCutsASolidBlobWithADeepNotch) {
+  // The two objects' blob is solid enough for a split_solidity of 0.8, but its notch (80, 50) lies
+  // 24 px under the hull edge from (80, 20) to (120, 50), deep for a blob of √6600 = 81 px: a notch
+  // of 0.3. The disc has none.
+  cv::Mat m = two_objects_of_one_colour();
+  cv::circle(m, {220, 120}, 30, cv::Scalar(255), cv::FILLED);
+  const Blobs b = extract({{"blue", m}}, {{"split_solidity", 0.8}, {"split_notch", 0.1}});
+  ASSERT_EQ(b.size(), 4u);
+  EXPECT_NEAR(*b[0].notch, 24 / std::sqrt(6600.0), 1 / std::sqrt(6600.0));
+  EXPECT_LT(*b[1].notch, 0.05);
+  EXPECT_EQ(b[2].part_of, 0);
+  EXPECT_EQ(b[3].part_of, 0);
+  EXPECT_EQ(extract({{"blue", m}}, {{"split_notch", 0.1}}).size(), 4u) << "on its own, without split_solidity";
+  EXPECT_EQ(extract({{"blue", m}}, {{"split_notch", 0.5}}).size(), 2u) << "no notch that deep";
+}
+
 TEST(BlobExtract, SizeLimitsChangeWhileActive) {
   NodeHarness h(builtin_registry(), "blob.extract");
   cv::Mat m = blank();
@@ -457,6 +473,34 @@ TEST(BlobExtract, SolidityIsTheShareOfTheConvexHull) {
   EXPECT_GT(solidity(disc), 0.95);
   EXPECT_LT(solidity(pair), 0.93);
   EXPECT_GT(solidity(pair), 0.8);
+}
+
+TEST(BlobExtract, NotchIsTheDeepestDentOfTheOutlineNotAHole) {
+  cv::Mat rect = blank(), disc = blank(), step = blank(), ring = blank(), u = blank();
+  rect(cv::Rect(10, 10, 30, 20)).setTo(255);
+  cv::circle(disc, {60, 60}, 20, 255, cv::FILLED);
+  // Two 20 x 40 rectangles overlapping, the right one 10 px right and 16 px lower (a nearer
+  // object before a farther one): the inner corners (120, 56) and (110, 80) lie
+  // 10 * 16 / hypot(10, 16) = 8.5 px under the hull's edges.
+  step(cv::Rect(100, 40, 20, 40)).setTo(255);
+  step(cv::Rect(110, 56, 20, 40)).setTo(255);
+  // A disc with a hole (a trashcan's dark band): the hole is no notch of the outline.
+  cv::circle(ring, {60, 60}, 20, 255, cv::FILLED);
+  cv::circle(ring, {60, 60}, 8, 0, cv::FILLED);
+  // A U: 40 x 40 with a slot 10 wide and 30 deep from the top.
+  u(cv::Rect(100, 100, 40, 40)).setTo(255);
+  u(cv::Rect(115, 100, 10, 30)).setTo(0);
+  const auto notch = [](const cv::Mat& m) {
+    Blobs b = extract({{"red", m}});
+    EXPECT_EQ(b.size(), 1u);
+    return b.empty() || !b[0].notch ? -1.0 : *b[0].notch;
+  };
+  EXPECT_DOUBLE_EQ(notch(rect), 0.0);
+  EXPECT_LT(notch(disc), 1.0 / 35);  // the staircase of the raster: under a pixel
+  EXPECT_LT(notch(ring), 1.0 / 30);
+  EXPECT_NEAR(notch(u), 30.0 / std::sqrt(40 * 40 - 10 * 30), 0.5 / 36);
+  const double size = 2 * 20 * 40 - 10 * 24;
+  EXPECT_NEAR(notch(step), 160 / std::hypot(10.0, 16.0) / std::sqrt(size), 1 / std::sqrt(size));
 }
 
 TEST(BlobExtract, FourConnectivitySplitsDiagonalNeighbours) {
