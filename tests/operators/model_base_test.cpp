@@ -47,7 +47,7 @@ TEST(ModelBase, TheShippedBaseLoadsWithEveryTypeOfThePaper) {
 
 // The silhouette of a simulator object seen from tilt -0.35 (about 3.5 m away): pixels from its
 // visible area at that range (540 px focal length), the shape from its outline.
-// Solid objects' outlines are convex (solidity ≈ 0.97), a bottle's neck makes it less.
+// Solid objects' outlines are convex (solidity ≈ 0.97, notch ≈ 0.02), a bottle's neck makes it less.
 Blob silhouette(const std::string& color, double realsize, int w, int h, double fill, double theta = 0,
                 double solidity = 0.97) {
   const double px_per_m2 = (540 / 3.7) * (540 / 3.7);
@@ -57,6 +57,7 @@ Blob silhouette(const std::string& color, double realsize, int w, int h, double 
   b.fill = fill;
   b.theta = theta;
   b.solidity = solidity;
+  b.notch = 0.02;
   return b;
 }
 
@@ -93,6 +94,18 @@ TEST(ModelBase, TwoObjectsInOneBlobAreNoObject) {
     for (const auto& [name, model] : base.models)
       EXPECT_FALSE(model.has_color(b.color) && model.fits(b, -0.35)) << name;
   }
+  // A round blob of a large yellow size, solid (0.95) but notched where a trashcan's top meets a
+  // cylinder's side behind it (tuning seed 2000039): without the notch it is a balloon.
+  Blob round = silhouette("yellow", 0.33, 148, 171, 1.24, -1.08, 0.95);
+  const auto names = [&] {
+    std::vector<std::string> fits;
+    for (const auto& [name, model] : base.models)
+      if (model.has_color(round.color) && model.fits(round, -0.35)) fits.push_back(name);
+    return fits;
+  };
+  EXPECT_EQ(names(), std::vector<std::string>{"balloon"});
+  round.notch = 0.2;
+  EXPECT_EQ(names(), std::vector<std::string>{});
 }
 
 TEST(ModelBase, BoundsInterpolateLinearlyOverTiltAndClampOutside) {
