@@ -26,6 +26,10 @@ void JsonReader::error(const std::string& pointer, const std::string& message) c
 }
 
 bool JsonReader::object(const json& obj, const std::string& ptr, std::initializer_list<const char*> known) const {
+  return object(obj, ptr, std::span<const char* const>(known.begin(), known.size()));
+}
+
+bool JsonReader::object(const json& obj, const std::string& ptr, std::span<const char* const> known) const {
   if (!obj.is_object()) {
     error(ptr, "must be an object");
     return false;

@@ -6,6 +6,7 @@
 #include <array>
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,7 @@ class JsonReader {
 
   // `obj` must be an object; reports keys not in `known` (a typo is an error, not a silent default).
   bool object(const json& obj, const std::string& ptr, std::initializer_list<const char*> known) const;
+  bool object(const json& obj, const std::string& ptr, std::span<const char* const> known) const;
   double number(const json& obj, const std::string& ptr, const char* key, std::optional<double> def,
                 std::optional<double> min = {}, std::optional<double> max = {}) const;
   int integer(const json& obj, const std::string& ptr, const char* key, std::optional<int> def, int min, int max) const;

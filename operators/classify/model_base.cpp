@@ -84,6 +84,16 @@ bool ModelBase::knows_color(std::string_view color) const {
 
 namespace {
 
+// The names of feature_names(), for the reader's unknown-key check.
+const std::vector<const char*>& feature_keys() {
+  static const std::vector<const char*> keys = [] {
+    std::vector<const char*> k;
+    for (const auto& [name, feature] : feature_names()) k.push_back(name);
+    return k;
+  }();
+  return keys;
+}
+
 std::string known_list(const ModelBase& base) {
   std::string s;
   for (const auto& [name, m] : base.models) s += (s.empty() ? "" : ", ") + name;
@@ -127,10 +137,7 @@ void read_model(const JsonReader& r, const json& j, const std::string& ptr, Mode
   const json* features = r.field(j, ptr, "features", false);
   if (!features) return;
   const std::string fp = ptr + "/features";
-  if (!r.object(
-          *features, fp,
-          {"size", "realsize", "eccentricity", "fill", "theta", "width", "height", "aspect", "solidity", "notch"}))
-    return;
+  if (!r.object(*features, fp, feature_keys())) return;
   if (features->empty()) r.error(fp, "a model must bound at least one feature (colour alone never decides)");
   for (const auto& [name, feature] : feature_names())
     if (auto it = features->find(name); it != features->end())
