@@ -76,6 +76,8 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCH
   set_source_files_properties(operators/color/threshold_avx2.cpp PROPERTIES COMPILE_OPTIONS "-O2;-mavx2")
   set_source_files_properties(operators/color/threshold_avx512.cpp PROPERTIES COMPILE_OPTIONS
     "-O2;-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq;-mavx512cd")
+  set_source_files_properties(operators/color/threshold_avx512_vbmi.cpp PROPERTIES COMPILE_OPTIONS
+    "-O2;-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq;-mavx512cd;-mavx512vbmi")
 endif()
 
 # ---- fovea_hw: device interfaces and back-ends, the simulated world and camera (hw/sim/) ----

@@ -58,6 +58,9 @@ bool supported(ThresholdPath path) {
     case ThresholdPath::baseline: return CV_SIMD != 0;
     case ThresholdPath::avx2: return threshold_avx2_compiled() && cv::checkHardwareSupport(CV_CPU_AVX2);
     case ThresholdPath::avx512: return threshold_avx512_compiled() && cv::checkHardwareSupport(CV_CPU_AVX512_SKX);
+    case ThresholdPath::avx512_vbmi:
+      return threshold_avx512_vbmi_compiled() && cv::checkHardwareSupport(CV_CPU_AVX512_SKX) &&
+             cv::checkHardwareSupport(CV_CPU_AVX_512VBMI);
     case ThresholdPath::best: return true;
   }
   return false;
@@ -83,7 +86,8 @@ ColorTest compile_color(const ColorRule& rule) {
 
 std::vector<ThresholdPath> threshold_paths() {
   std::vector<ThresholdPath> out;
-  for (auto p : {ThresholdPath::scalar, ThresholdPath::baseline, ThresholdPath::avx2, ThresholdPath::avx512})
+  for (auto p : {ThresholdPath::scalar, ThresholdPath::baseline, ThresholdPath::avx2, ThresholdPath::avx512,
+                 ThresholdPath::avx512_vbmi})
     if (supported(p)) out.push_back(p);
   return out;
 }
@@ -94,6 +98,7 @@ const char* path_name(ThresholdPath path) {
     case ThresholdPath::baseline: return "baseline";
     case ThresholdPath::avx2: return "avx2";
     case ThresholdPath::avx512: return "avx512";
+    case ThresholdPath::avx512_vbmi: return "avx512_vbmi";
     case ThresholdPath::best: return "best";
   }
   return "?";
@@ -122,8 +127,10 @@ void threshold_colors(const cv::Mat& bgr, const std::vector<ColorTest>& tests, s
   using Kernel = int (*)(const uint8_t*, int, const VectorBounds*, size_t, uint8_t* const*);
   // The requested width first, then the narrower ones on what is left of the row.
   std::vector<Kernel> kernels;
+  if (path == ThresholdPath::avx512_vbmi) kernels.push_back(threshold_vectors_avx512_vbmi);
   if (path == ThresholdPath::avx512) kernels.push_back(threshold_vectors_avx512);
-  if (path == ThresholdPath::avx512 || path == ThresholdPath::avx2) kernels.push_back(threshold_vectors_avx2);
+  if (path == ThresholdPath::avx512_vbmi || path == ThresholdPath::avx512 || path == ThresholdPath::avx2)
+    kernels.push_back(threshold_vectors_avx2);
   if (path != ThresholdPath::scalar) kernels.push_back(threshold_vectors_baseline);
   for (int y = 0; y < rows; ++y) {
     const uint8_t* row = bgr.ptr<uint8_t>(y);

@@ -19,11 +19,11 @@
 // k = round(65536·lo), evaluated as S − R ≤ ⌊(65536 − k)·S / 65536⌋ (a 16-bit high multiply), and
 // r ≤ hi as R ≤ ⌊k·S / 65536⌋ (a 16-bit high multiply). Bounds therefore act as multiples of
 // 1/65536. The vector paths (threshold_kernel.hpp) use OpenCV's universal intrinsics at three
-// widths: the baseline (16 pixels a step on SSE2), AVX2 (32) and AVX-512BW (64), the wider two
-// built in their own units and chosen at run time by cv::checkHardwareSupport, so one binary runs
-// on robots without them. The scalar reference evaluates the same inequalities in 64-bit integers;
-// the tests hold every path to its bytes.
-// A malformed table or an unknown colour name is a configuration error at load time.
+// widths: the baseline (16 pixels a step on SSE2), AVX2 (32) and AVX-512BW (64, loading with
+// VBMI's byte permutes where the processor has them), the wider ones built in their own units and
+// chosen at run time by cv::checkHardwareSupport, so one binary runs on robots without them. The scalar reference
+// evaluates the same inequalities in 64-bit integers; the tests hold every path to its bytes. A malformed table or an
+// unknown colour name is a configuration error at load time.
 
 #include <cstdint>
 #include <vector>
@@ -47,7 +47,7 @@ ColorTest compile_color(const ColorRule& rule);
 // How threshold_colors tests pixels: the scalar reference on every pixel, or a vector width (the
 // tail of a row that no whole vector covers falls to the narrower paths). `best` = the widest the
 // processor supports.
-enum class ThresholdPath { scalar, baseline, avx2, avx512, best };
+enum class ThresholdPath { scalar, baseline, avx2, avx512, avx512_vbmi, best };
 // The paths this build can run on this processor, scalar first, the widest last.
 std::vector<ThresholdPath> threshold_paths();
 const char* path_name(ThresholdPath path);

@@ -1,9 +1,10 @@
 #pragma once
 // The vector kernel of color.threshold (threshold.hpp), written once in OpenCV's universal
 // intrinsics at the widest width of the translation unit that includes it: threshold.cpp (the
-// baseline: SSE2 on x86-64, 16 pixels a step), threshold_avx2.cpp (-mavx2, 32) and
-// threshold_avx512.cpp (-mavx512bw, 64). The wide units are chosen at run time
-// (cv::checkHardwareSupport), so the baseline build still runs on robots without AVX.
+// baseline: SSE2 on x86-64, 16 pixels a step), threshold_avx2.cpp (-mavx2, 32),
+// threshold_avx512.cpp (-mavx512bw, 64) and threshold_avx512_vbmi.cpp (the same with VBMI's byte
+// permutes for loading, 64). The wide units are chosen at run time (cv::checkHardwareSupport), so
+// the baseline build still runs on robots without AVX.
 //
 // Per pixel the shared terms are computed once: S = R+G+B, S−R, S−G (16 bit). Each bound then
 // costs a saturating subtraction that is zero exactly when the pixel passes it, or-ed into the
@@ -33,7 +34,14 @@
 #define CV_AVX2 1
 #if FOVEA_THRESHOLD_WIDTH == 512 && defined(__AVX512F__) && defined(__AVX512BW__) && defined(__AVX512VL__) && \
     defined(__AVX512DQ__) && defined(__AVX512CD__)
+// The VBMI unit keeps OpenCV's intrinsics at the SKX level (OpenCV 4.6's VBMI-only three-channel
+// v_load_deinterleave returns wrong bytes) but in a namespace of its own.
+#if defined(FOVEA_THRESHOLD_VBMI) && defined(__AVX512VBMI__)
+#define FOVEA_THRESHOLD_BYTE_PERMUTE 1
+#define CV_CPU_DISPATCH_MODE AVX512_ICL
+#else
 #define CV_CPU_DISPATCH_MODE AVX512_SKX
+#endif
 #define CV_AVX_512F 1
 #define CV_AVX512_COMMON 1
 #define CV_AVX_512CD 1
@@ -66,8 +74,11 @@ struct VectorBounds {
 int threshold_vectors_baseline(const uint8_t* bgr, int n, const VectorBounds* tests, size_t count, uint8_t* const* out);
 int threshold_vectors_avx2(const uint8_t* bgr, int n, const VectorBounds* tests, size_t count, uint8_t* const* out);
 int threshold_vectors_avx512(const uint8_t* bgr, int n, const VectorBounds* tests, size_t count, uint8_t* const* out);
+int threshold_vectors_avx512_vbmi(const uint8_t* bgr, int n, const VectorBounds* tests, size_t count,
+                                  uint8_t* const* out);
 bool threshold_avx2_compiled();
 bool threshold_avx512_compiled();
+bool threshold_avx512_vbmi_compiled();
 
 // Internal linkage on purpose: every unit gets its own copy, compiled for its instruction set, and
 // the linker can never hand one unit's AVX code to another.
@@ -155,6 +166,49 @@ cv::v_uint8 color_mask(const WideBounds& w, const StepPixels& p) {
     default: return rgb_mask(w, p);
   }
 }
+
+// Loads one step's pixels. The 8-bit channels are needed by rgb tests only.
+struct StepLoader {
+#if defined(FOVEA_THRESHOLD_BYTE_PERMUTE)
+  // With VBMI a byte permute over two registers picks one channel of 32 pixels straight into the
+  // low bytes of 16-bit lanes (the high bytes zeroed by the mask): six permutes give R, G, B in
+  // 16 bit, where deinterleaving to 8 bit and widening took about twenty instructions. That is
+  // the fixed cost of every step, so it is most of the cost of a graph asking for one colour.
+  __m512i index[3][2];  // [B, G, R][half]: byte 2j = byte 3j + channel (+ 32 for the second half)
+  explicit StepLoader(bool channels8) : channels8_(channels8) {
+    for (int c = 0; c < 3; ++c)
+      for (int h = 0; h < 2; ++h) {
+        alignas(64) uint8_t bytes[64] = {};
+        for (int j = 0; j < 32; ++j) bytes[2 * j] = static_cast<uint8_t>(3 * j + c + 32 * h);
+        index[c][h] = _mm512_load_si512(bytes);
+      }
+  }
+  void load(const uint8_t* bgr, StepPixels& p, cv::v_uint16 (&b)[2]) const {
+    using namespace cv;
+    constexpr __mmask64 kLowBytes = 0x5555555555555555ULL;
+    const __m512i v0 = _mm512_loadu_si512(bgr), v1 = _mm512_loadu_si512(bgr + 64), v2 = _mm512_loadu_si512(bgr + 128);
+    b[0] = v_uint16(_mm512_maskz_permutex2var_epi8(kLowBytes, v0, index[0][0], v1));
+    b[1] = v_uint16(_mm512_maskz_permutex2var_epi8(kLowBytes, v1, index[0][1], v2));
+    p.g[0] = v_uint16(_mm512_maskz_permutex2var_epi8(kLowBytes, v0, index[1][0], v1));
+    p.g[1] = v_uint16(_mm512_maskz_permutex2var_epi8(kLowBytes, v1, index[1][1], v2));
+    p.r[0] = v_uint16(_mm512_maskz_permutex2var_epi8(kLowBytes, v0, index[2][0], v1));
+    p.r[1] = v_uint16(_mm512_maskz_permutex2var_epi8(kLowBytes, v1, index[2][1], v2));
+    if (channels8_) p.ch[0] = v_pack(p.r[0], p.r[1]), p.ch[1] = v_pack(p.g[0], p.g[1]), p.ch[2] = v_pack(b[0], b[1]);
+  }
+
+ private:
+  bool channels8_;
+#else
+  explicit StepLoader(bool) {}
+  void load(const uint8_t* bgr, StepPixels& p, cv::v_uint16 (&b)[2]) const {
+    using namespace cv;
+    v_load_deinterleave(bgr, p.ch[2], p.ch[1], p.ch[0]);
+    v_expand(p.ch[0], p.r[0], p.r[1]);
+    v_expand(p.ch[1], p.g[0], p.g[1]);
+    v_expand(p.ch[2], b[0], b[1]);
+  }
+#endif
+};
 #endif
 
 [[maybe_unused]] int threshold_kernel(const uint8_t* bgr, int n, const VectorBounds* tests, size_t count,
@@ -168,15 +222,14 @@ cv::v_uint8 color_mask(const WideBounds& w, const StepPixels& p) {
   for (size_t c0 = 0; c0 < count; c0 += kChunk) {
     const size_t m = count - c0 < kChunk ? count - c0 : kChunk;
     WideBounds w[kChunk];
-    for (size_t c = 0; c < m; ++c) w[c].set(tests[c0 + c]);
+    bool rgb = false;
+    for (size_t c = 0; c < m; ++c) w[c].set(tests[c0 + c]), rgb = rgb || !tests[c0 + c].ncc;
+    const StepLoader loader(rgb);
     int x = 0;
     for (; x + kLanes <= n; x += kLanes) {
       StepPixels p;
-      v_load_deinterleave(bgr + 3 * x, p.ch[2], p.ch[1], p.ch[0]);
       v_uint16 b[2];
-      v_expand(p.ch[0], p.r[0], p.r[1]);
-      v_expand(p.ch[1], p.g[0], p.g[1]);
-      v_expand(p.ch[2], b[0], b[1]);
+      loader.load(bgr + 3 * x, p, b);
       for (int h = 0; h < 2; ++h) p.s[h] = p.r[h] + p.g[h] + b[h], p.sr[h] = p.s[h] - p.r[h], p.sg[h] = p.s[h] - p.g[h];
       for (size_t c = 0; c < m; ++c) v_store(out[c0 + c] + x, color_mask(w[c], p));
     }

@@ -5,7 +5,10 @@
 //   BM_Copy         Mat::copyTo of the frame into a preallocated Mat (the memory-bandwidth baseline)
 //   BM_Memcpy       std::memcpy of the same bytes
 //   BM_Threshold/path:N  threshold_colors, 4 colours (red, green, blue, yellow), by path: 0 the
-//                   scalar reference, 1 the baseline vector width (SSE2), 2 AVX2, 3 AVX-512BW
+//                   scalar reference, 1 the baseline vector width (SSE2), 2 AVX2, 3 AVX-512BW,
+//                   4 AVX-512BW loading with VBMI byte permutes
+//   BM_ThresholdOne/color:K  one colour of the table alone (K in name order, the name in the
+//                   label), one mask, the widest path
 //   BM_ThresholdFloor/path:N  the vector paths with 4 tests that have no bound: the kernel's
 //                   fixed work (load, deinterleave, widen, sums, pack, 4 stores)
 //   BM_InRange      cv::inRange, 4 RGB boxes on the same frame (OpenCV's own per-pixel test)
@@ -74,12 +77,12 @@ const std::vector<cv::Mat>& frames() {
   return all;
 }
 
-std::vector<ops::ColorTest> tests() {
+std::vector<ops::ColorTest> tests(const std::vector<std::string>& colors = kColors) {
   ColorTable table;
   if (!load_color_table(kTable, table).empty()) throw std::runtime_error("cannot load " + kTable);
   Diagnostics errors;
   std::vector<ops::ColorTest> out;
-  for (const auto& r : select_colors(table, kColors, "colors", errors)) out.push_back(ops::compile_color(r));
+  for (const auto& r : select_colors(table, colors, "colors", errors)) out.push_back(ops::compile_color(r));
   return out;
 }
 
@@ -108,7 +111,7 @@ void BM_Memcpy(benchmark::State& state) {
 }
 
 // Arg: the path (ops::ThresholdPath: 0 scalar reference, 1 baseline vector width = SSE2, 2 AVX2,
-// 3 AVX-512BW); only the paths this processor runs are registered.
+// 3 AVX-512BW, 4 AVX-512 VBMI); only the paths this processor runs are registered.
 void run_threshold(benchmark::State& state, const std::vector<ops::ColorTest>& t) {
   const auto path = static_cast<ops::ThresholdPath>(state.range(0));
   state.SetLabel(ops::path_name(path));
@@ -123,6 +126,33 @@ void run_threshold(benchmark::State& state, const std::vector<ops::ColorTest>& t
 }
 
 void BM_Threshold(benchmark::State& state) { run_threshold(state, tests()); }
+
+// One colour, one mask, on the widest path: the per-pixel test of each colour of the table alone
+// against the copy of the same frame. Arg: the colour's index in the table's name order.
+const std::vector<std::string>& table_colors() {
+  static const std::vector<std::string> names = [] {
+    ColorTable table;
+    if (!load_color_table(kTable, table).empty()) throw std::runtime_error("cannot load " + kTable);
+    std::vector<std::string> out;
+    for (const auto& rule : table.colors) out.push_back(rule.name);
+    return out;
+  }();
+  return names;
+}
+
+void BM_ThresholdOne(benchmark::State& state) {
+  const std::string& name = table_colors().at(static_cast<size_t>(state.range(0)));
+  const auto t = tests({name});
+  std::vector<cv::Mat> masks;
+  int64_t k = 0;
+  for (auto _ : state) {
+    ops::threshold_colors(frames()[static_cast<size_t>(k++ % kDistinctFrames)], t, masks);
+    benchmark::DoNotOptimize(masks[0].data);
+    benchmark::ClobberMemory();
+  }
+  state.SetLabel(name + " " + ops::path_name(ops::threshold_paths().back()));
+  state.SetBytesProcessed(state.iterations() * kFrameBytes);
+}
 
 // The kernel's fixed work with 4 tests that have no bound at all (every pixel passes): loading and
 // deinterleaving the frame, widening, S, S − R, S − G, packing and storing 4 masks. What the
@@ -355,6 +385,7 @@ void vector_paths(benchmark::internal::Benchmark* b) {
   for (const auto p : ops::threshold_paths()) b->Arg(static_cast<int64_t>(p));
 }
 BENCHMARK(BM_Threshold)->ArgName("path")->Apply(vector_paths);
+BENCHMARK(BM_ThresholdOne)->ArgName("color")->DenseRange(0, 12);  // the 13 colours of colors.json
 BENCHMARK(BM_ThresholdFloor)->ArgName("path")->Apply([](benchmark::internal::Benchmark* b) {
   for (const auto p : ops::threshold_paths())
     if (p != ops::ThresholdPath::scalar) b->Arg(static_cast<int64_t>(p));

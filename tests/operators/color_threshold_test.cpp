@@ -153,8 +153,8 @@ cv::Mat random_frame(std::mt19937& rng, int w, int h) {
   return f;
 }
 
-// Every vector path this processor runs (the baseline width, AVX2, AVX-512BW) against the scalar
-// reference, and the default path too.
+// Every vector path this processor runs (the baseline width, AVX2, AVX-512BW, AVX-512 with VBMI)
+// against the scalar reference, and the default path too.
 void expect_same(const cv::Mat& frame, const std::vector<ColorTest>& tests, const std::string& what) {
   std::vector<cv::Mat> vec, ref;
   ops::threshold_colors(frame, tests, ref, ops::ThresholdPath::scalar);
@@ -180,6 +180,8 @@ TEST(ColorThreshold, ListsThePathsThisProcessorRuns) {
   EXPECT_TRUE(listed(ops::ThresholdPath::baseline));
   EXPECT_EQ(listed(ops::ThresholdPath::avx2), cv::checkHardwareSupport(CV_CPU_AVX2));
   EXPECT_EQ(listed(ops::ThresholdPath::avx512), cv::checkHardwareSupport(CV_CPU_AVX512_SKX));
+  EXPECT_EQ(listed(ops::ThresholdPath::avx512_vbmi),
+            cv::checkHardwareSupport(CV_CPU_AVX512_SKX) && cv::checkHardwareSupport(CV_CPU_AVX_512VBMI));
 #endif
 }
 
