@@ -32,6 +32,27 @@ void check_params(NodeDecl& n, const NodeSpec& spec, Diagnostics& errors) {
   n.params = complete_params(spec, n.params, origin, n.file, n.pointer, errors);
 }
 
+// What the parameters name (NodeSpec::check): run only on parameters that passed their own
+// checks. A problem inside a model file keeps that file and says which node uses it; one in the
+// parameters is placed under the node.
+void check_named(const std::string& id, const NodeDecl& n, const NodeSpec& spec, Diagnostics& errors) {
+  Diagnostics found;
+  try {
+    found = spec.check(n.params, n.base_dir);
+  } catch (const std::exception& e) {
+    found.push_back({n.file, n.pointer + "/params", e.what()});
+  }
+  for (auto& d : found) {
+    if (d.file.empty()) {
+      d.file = n.file;
+      d.pointer = n.pointer + d.pointer;
+    } else if (d.file != n.file) {
+      d.message += " (used by " + spec.type + " \"" + id + "\" of " + n.file + ")";
+    }
+    errors.push_back(std::move(d));
+  }
+}
+
 // Exclusive resources (a device, the PTU): "${param}" in a spec's resource names expands to that
 // parameter's value; two nodes of one graph may not hold the same resource.
 void check_resources(const GraphSpec& g, const std::map<std::string, const NodeSpec*>& specs, Diagnostics& errors) {
@@ -71,7 +92,9 @@ Diagnostics validate_graph(GraphSpec& g, const Registry& registry) {
       continue;
     }
     specs[id] = spec;
+    const size_t before = errors.size();
     check_params(n, *spec, errors);
+    if (spec->check && errors.size() == before) check_named(id, n, *spec, errors);
   }
 
   // Edges: endpoints exist, types match, one edge per input.

@@ -3,11 +3,14 @@
 // node type. The same NodeSpec drives the runtime, graph validation, `fovea ops`, the JSON Schema
 // of graph files and the test harness.
 
+#include <filesystem>
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "engine/diagnostic.hpp"
 #include "engine/packet.hpp"
 #include "engine/types.hpp"
 
@@ -68,6 +71,14 @@ struct NodeSpec {
   // May stand in a graph with no input connected: it also acts between waves, on parameter
   // updates (hw.speech in the robot's base: it waits for `say`, and hears its `heard` parameter).
   bool standby = false;
+  // Checks what the parameters name, beyond their types: a model file's contents, the names
+  // defined in it. validate_graph runs it on the completed parameters (paths resolved), so
+  // `fovea validate` and a control-socket edit report a malformed colour table or model base with
+  // its JSON pointer before any node is built. A problem in the file carries that file; one in
+  // the parameters carries no file and a pointer under the node ("/params/colors/0"). configure()
+  // still checks the same when it loads the file.
+  using ParamCheck = std::function<Diagnostics(const json& params, const std::filesystem::path& graph_dir)>;
+  ParamCheck check;
   bool has_deadlines() const;
 
   const PortSpec* input(std::string_view name) const;
@@ -130,6 +141,10 @@ class SpecBuilder {
   SpecBuilder& choice(std::string name, std::string def, std::vector<std::string> choices, std::string doc,
                       bool dynamic = false);
   SpecBuilder& path(std::string name, json def, std::string doc);
+  SpecBuilder& check(NodeSpec::ParamCheck c) {
+    spec_.check = std::move(c);
+    return *this;
+  }
   SpecBuilder& event(std::string name, std::vector<std::string> fields, std::string doc);
 
   NodeSpec build() const { return spec_; }

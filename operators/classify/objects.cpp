@@ -7,6 +7,18 @@
 
 namespace fovea::ops {
 
+namespace {
+
+// The model base and the object list against it, for validation before the node exists.
+Diagnostics check_models(const json& params, const std::filesystem::path&) {
+  ModelBase base;
+  Diagnostics errors = load_model_base(params.at("models").get<std::string>(), base);
+  if (errors.empty()) read_object_list(params.at("objects"), base, "/params/objects", errors);
+  return errors;
+}
+
+}  // namespace
+
 NodeSpec ClassifyObjects::spec() {
   return SpecBuilder("classify.objects",
                      "Classifies blobs as objects of the active object list by tilt-dependent feature bounds.")
@@ -24,7 +36,8 @@ NodeSpec ClassifyObjects::spec() {
       .number("default_tilt", -0.35, -1.6, 1.6, "PTU tilt (rad, < 0 looks down) for frames without a pose", true)
       .path("robot", "", "robot description (graphs/robots/b21.json) for pos3d, distance and pos2d; empty: none")
       .event("object.found", {"type", "color", "bbox", "size", "pos3d", "distance"},
-             "an object of the list was classified in this frame (payload: the object)");
+             "an object of the list was classified in this frame (payload: the object)")
+      .check(check_models);
 }
 
 void ClassifyObjects::configure(const Params& p) {

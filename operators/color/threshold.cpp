@@ -144,21 +144,6 @@ void threshold_colors(const cv::Mat& bgr, const std::vector<ColorTest>& tests, s
   }
 }
 
-NodeSpec ColorThreshold::spec() {
-  return SpecBuilder("color.threshold", "Segments named colours of the colour table: one 0/255 mask per colour.")
-      .input(kImage, "image", InputMode::trigger, "BGR8 frame")
-      .output(kMasks, "masks", "one mask per requested colour, named after it")
-      .param({"colors",
-              ParamType::string_list,
-              json::array({kNoColor}),
-              {},
-              {},
-              {},
-              "colour names of the table; \"nocolor\" = every colour",
-              false})
-      .path("table", "graphs/models/colors.json", "colour table (docs/object-recognition.md)");
-}
-
 namespace {
 
 // The default table path stays relative: look for it beside the graph and in each parent folder.
@@ -173,14 +158,43 @@ std::filesystem::path find_table(const std::string& value, const std::filesystem
   return p;
 }
 
+// The requested colours' rules from the table; problems in the table carry its file, unknown
+// names the parameter's pointer.
+std::vector<ColorRule> requested_rules(const json& params, const std::filesystem::path& file, Diagnostics& errors) {
+  ColorTable table;
+  errors = load_color_table(file, table);
+  if (!errors.empty()) return {};
+  return select_colors(table, params.at("colors").get<std::vector<std::string>>(), "/params/colors", errors);
+}
+
+Diagnostics check_colors(const json& params, const std::filesystem::path& graph_dir) {
+  Diagnostics errors;
+  requested_rules(params, find_table(params.at("table").get<std::string>(), graph_dir), errors);
+  return errors;
+}
+
 }  // namespace
 
+NodeSpec ColorThreshold::spec() {
+  return SpecBuilder("color.threshold", "Segments named colours of the colour table: one 0/255 mask per colour.")
+      .input(kImage, "image", InputMode::trigger, "BGR8 frame")
+      .output(kMasks, "masks", "one mask per requested colour, named after it")
+      .param({"colors",
+              ParamType::string_list,
+              json::array({kNoColor}),
+              {},
+              {},
+              {},
+              "colour names of the table; \"nocolor\" = every colour",
+              false})
+      .path("table", "graphs/models/colors.json", "colour table (docs/object-recognition.md)")
+      .check(check_colors);
+}
+
 void ColorThreshold::configure(const Params& p) {
-  ColorTable table;
   const std::filesystem::path file = find_table(p.get<std::string>("table"), env().graph_dir);
-  Diagnostics errors = load_color_table(file, table);
-  std::vector<ColorRule> rules;
-  if (errors.empty()) rules = select_colors(table, p.get<std::vector<std::string>>("colors"), "colors", errors);
+  Diagnostics errors;
+  const std::vector<ColorRule> rules = requested_rules(p.all(), file, errors);
   if (!errors.empty()) {
     std::string all = "color.threshold: cannot use the colour table " + file.string();
     for (const auto& e : errors) all += "\n  " + format(e);

@@ -9,13 +9,25 @@
 
 namespace fovea::ops {
 
+namespace {
+
+// The model base, for validation before the node exists.
+Diagnostics check_models(const json& params, const std::filesystem::path&) {
+  const auto path = params.at("models").get<std::string>();
+  ModelBase base;
+  return path.empty() ? Diagnostics{} : load_model_base(path, base);
+}
+
+}  // namespace
+
 NodeSpec ObjectsDatabase::spec() {
   return SpecBuilder("objects.database",
                      "Object database: identifiers kept across frames by position, kb.assert/kb.retract events.")
       .input(kObjectsIn, "objects", InputMode::trigger, "classified objects with pos3d (frame pose = view)", true)
       .input(kRequest, "request", InputMode::trigger, "{\"id\": \"obj-N\"}: answered on reply", true)
       .input(kReset, "reset", InputMode::trigger, "any packet empties the database", true)
-      .input(kTick, "tick", InputMode::trigger, "runs the node without a classifier (the base behaviour's odometry); changes nothing", true)
+      .input(kTick, "tick", InputMode::trigger,
+             "runs the node without a classifier (the base behaviour's odometry); changes nothing", true)
       .output(kObjects, "objects", "the objects with their identifiers")
       .output(kEntries, "entries", "every entry of the database (array)")
       .output(kReply, "reply", "the entry a request asked for, or {\"id\", \"error\"}")
@@ -29,7 +41,9 @@ NodeSpec ObjectsDatabase::spec() {
              "a new entry (a new object, or one that replaced an incompatible entry)")
       .event("kb.retract", {"id", "type", "color", "pos3d", "pos2d", "distance", "refpoint", "features", "reason"},
              "an entry was deleted: replaced, missed (miss_frames in view) or reset")
-      .event("kb.reset", {"retracted"}, "after a reset's retractions: the database is empty (the reset skill ends on it)");
+      .event("kb.reset", {"retracted"},
+             "after a reset's retractions: the database is empty (the reset skill ends on it)")
+      .check(check_models);
 }
 
 void ObjectsDatabase::configure(const Params& p) {
@@ -66,7 +80,8 @@ void ObjectsDatabase::process(Context& ctx) {
   if (objects) {
     const Pose& pose = frame_pose(ctx, kObjectsIn.index);
     Objects out = *objects;
-    auto seen = db_->observe(out, [&](const Eigen::Vector3d& p) { return in_view(p, pose); }, pose);
+    auto seen = db_->observe(
+        out, [&](const Eigen::Vector3d& p) { return in_view(p, pose); }, pose);
     changes.insert(changes.end(), std::make_move_iterator(seen.begin()), std::make_move_iterator(seen.end()));
     ctx.out(kObjects, std::move(out));
   }

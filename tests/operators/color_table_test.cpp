@@ -5,6 +5,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "engine/graph.hpp"
 #include "operator_test_support.hpp"
 #include "operators/color/color_table.hpp"
 
@@ -37,8 +38,8 @@ TEST(ColorTable, ShippedTableHasThePapersColours) {
   ASSERT_TRUE(d.empty()) << format(d[0]);
   EXPECT_EQ(t.version, 1);
   EXPECT_FALSE(t.doc.empty());
-  for (const char* name : {"red", "green", "blue", "yellow", "brown", "orange", "pink", "lightgreen", "white",
-                           "black", "lightorange", "turquoise", "lightblue"})
+  for (const char* name : {"red", "green", "blue", "yellow", "brown", "orange", "pink", "lightgreen", "white", "black",
+                           "lightorange", "turquoise", "lightblue"})
     EXPECT_NE(t.find(name), nullptr) << name;
   EXPECT_EQ(t.colors.size(), 13u);
   EXPECT_EQ(t.find("black")->space, ColorRule::Space::rgb);
@@ -122,11 +123,44 @@ TEST(ColorTable, ThresholdRefusesBadTablesAndNamesAtConfigure) {
     EXPECT_NE(std::string(e.what()).find("bad.json: /colors/red/ncc/r"), std::string::npos) << e.what();
   }
   try {
-    NodeHarness h(builtin_registry(), "color.threshold", {{"table", kTable}, {"colors", json::array({"red", "mauve"})}});
+    NodeHarness h(builtin_registry(), "color.threshold",
+                  {{"table", kTable}, {"colors", json::array({"red", "mauve"})}});
     FAIL() << "configured with an unknown colour";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("colors/1: \"mauve\" is not a colour of"), std::string::npos) << e.what();
   }
+}
+
+// `fovea validate` (load_and_validate) reads the table a color.threshold names, before any node
+// exists: an error in the table has the table's file and pointer and names the node; an unknown
+// colour is an error at the graph's parameter.
+TEST(ColorTable, ValidationReportsBadTablesAndNamesBeforeAnyNodeIsBuilt) {
+  ScratchDir dir;
+  std::ofstream(dir / "bad.json")
+      << R"({"version": 1, "colors": {"red": {"ncc": {"r": [0.7, 1], "g": [0, 0.2]}, "intensity": [60, 900]}}})";
+  auto graph = [&](const std::string& params) {
+    std::ofstream(dir / "g.json") << R"({"fovea": 1, "nodes": {
+      "cam": {"type": "io.image_folder", "params": {"path": "."}},
+      "seg": {"type": "color.threshold", "params": )" +
+                                         params + R"(}},
+      "edges": [["cam.image", "seg.image"]]})";
+    return dir / "g.json";
+  };
+  const std::string table = R"("table": ")" + std::string(kTable) + "\"";
+  LoadResult r = load_and_validate(graph(R"({"colors": ["red", "blue"], )" + table + "}"), builtin_registry());
+  EXPECT_TRUE(r.ok()) << (r.errors.empty() ? "" : format(r.errors[0]));
+
+  r = load_and_validate(graph(R"({"table": "bad.json"})"), builtin_registry());
+  ASSERT_EQ(r.errors.size(), 1u);
+  EXPECT_EQ(r.errors[0].file, (dir / "bad.json").string());
+  EXPECT_EQ(r.errors[0].pointer, "/colors/red/intensity/1");
+  EXPECT_NE(r.errors[0].message.find("used by color.threshold \"seg\" of "), std::string::npos) << r.errors[0].message;
+
+  r = load_and_validate(graph(R"({"colors": ["red", "mauve"], )" + table + "}"), builtin_registry());
+  ASSERT_EQ(r.errors.size(), 1u);
+  EXPECT_EQ(r.errors[0].file, (dir / "g.json").string());
+  EXPECT_EQ(r.errors[0].pointer, "/nodes/seg/params/colors/1");
+  EXPECT_NE(r.errors[0].message.find("\"mauve\" is not a colour of"), std::string::npos) << r.errors[0].message;
 }
 
 TEST(ColorTable, DefaultTableIsFoundFromTheGraphsFolderUpwards) {

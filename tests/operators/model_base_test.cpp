@@ -1,9 +1,11 @@
 // The object model base: the shipped base loads, bounds interpolate over tilt, features decide,
 // and every malformed base or object list is an error naming the file and the JSON pointer.
 
+#include <algorithm>
 #include <numbers>
 #include <optional>
 
+#include "engine/graph.hpp"
 #include "object_test_support.hpp"
 #include "operators/classify/model_base.hpp"
 
@@ -206,6 +208,46 @@ TEST(ModelBase, AFileWithADuplicateKeyOrBadSyntaxIsAnErrorAtItsPlace) {
   EXPECT_EQ(d[0].line, 2);
   EXPECT_THROW(load_model_base_or_throw(bad), ConfigError);
   EXPECT_THROW(load_model_base_or_throw(dir / "missing.json"), ConfigError);
+}
+
+// `fovea validate` (load_and_validate) reads the model base a node names, before any node exists:
+// a malformed base is an error in the base's file at its pointer, naming the node; an object list
+// the base does not have is an error under the node's parameters.
+TEST(ModelBase, ValidationReportsAMalformedBaseOrListBeforeAnyNodeIsBuilt) {
+  ScratchDir dir;
+  auto bad = write_file(
+      dir / "bad.json",
+      R"({"fovea_objects": 1, "colors": ["red"], "types": {"ball": {"colors": ["mauve"], "features": {}}}})");
+  auto graph = [&](const std::string& models, const std::string& objects) {
+    return write_file(dir / "g.json", R"({"fovea": 1, "nodes": {
+      "cam": {"type": "io.image_folder", "params": {"path": "."}},
+      "seg": {"type": "color.threshold", "params": {"colors": ["red"], "table": ")" FOVEA_SOURCE_DIR
+                                      R"(/graphs/models/colors.json"}},
+      "blobs": {"type": "blob.extract"},
+      "cls": {"type": "classify.objects", "params": {"models": ")" +
+                                          models + R"(", "objects": )" + objects + R"(}},
+      "db": {"type": "objects.database", "params": {"models": ")" +
+                                          models + R"("}}},
+      "edges": [["cam.image", "seg.image"], ["seg.masks", "blobs.masks"], ["blobs.blobs", "cls.blobs"],
+                ["cls.objects", "db.objects"]]})");
+  };
+  const std::string shipped = FOVEA_SOURCE_DIR "/graphs/models/objects.json";
+  LoadResult r = load_and_validate(graph(shipped, R"([{"type": "ball", "color": "red"}])"), builtin_registry());
+  EXPECT_TRUE(r.ok()) << (r.errors.empty() ? "" : format(r.errors[0]));
+
+  r = load_and_validate(graph(bad.string(), "[]"), builtin_registry());
+  // The classifier's base and the database's: the same problems twice, each naming its node.
+  ASSERT_FALSE(r.errors.empty());
+  ASSERT_EQ(r.errors.size() % 2, 0u) << format(r.errors[0]);
+  for (const auto& e : r.errors) EXPECT_EQ(e.file, bad.string()) << format(e);
+  EXPECT_TRUE(std::any_of(r.errors.begin(), r.errors.end(),
+                          [](const Diagnostic& e) { return e.pointer == "/types/ball/colors/0"; }));
+  EXPECT_NE(r.errors[0].message.find("used by classify.objects \"cls\" of "), std::string::npos) << r.errors[0].message;
+
+  r = load_and_validate(graph(shipped, R"([{"type": "spaceship"}])"), builtin_registry());
+  ASSERT_EQ(r.errors.size(), 1u);
+  EXPECT_EQ(r.errors[0].file, (dir / "g.json").string());
+  EXPECT_EQ(r.errors[0].pointer.rfind("/nodes/cls/params/objects/0", 0), 0u) << r.errors[0].pointer;
 }
 
 TEST(ModelBase, ObjectListsAreCheckedAgainstTheBase) {
