@@ -36,6 +36,8 @@ NodeSpec ColorBlobTracker::spec() {
       .input(kMasks, "masks", InputMode::trigger, "binary image (color.ncc_model): largest blob", true)
       .input(kImage, "image", InputMode::trigger, "mono8 probability image (color.backproject): mean-shift", true)
       .input(kFrame, "frame", InputMode::trigger, "with identity: the BGR8 frame of the probability image", true)
+      .input(kAnchor, "anchor", InputMode::latest, "with person: a person box refining the last detection (feedback)",
+             true)
       .output(kBlobs, "blobs", "the person as one blob, or an empty list when not found")
       .output(kPerson, "person", "with `person`: the blob with the person's box moved along (empty otherwise)")
       .text("mask", "", "named mask to use; \"\" = the first")
@@ -184,6 +186,21 @@ std::optional<Blob> ColorBlobTracker::settle(const cv::Mat& prob, cv::Rect windo
   return b;
 }
 
+void ColorBlobTracker::follow_anchor(Context& ctx) {
+  const Blobs* a = ctx.in(kAnchor);
+  if (!a || a->empty() || !last_ || lost_ || missed_ > 0) return;
+  if (!person_) throw std::runtime_error("track.color_blob: the anchor input needs the person parameter");
+  // The anchor is a person box; this tracker's box is region-sized, offset from it as region
+  // is from person in the startup frame.
+  const auto& p = a->front().bbox;
+  const double cx = p[0] + p[2] / 2.0 - (person_->x + person_->width / 2.0) + (start_->x + start_->width / 2.0);
+  const double cy = p[1] + p[3] / 2.0 - (person_->y + person_->height / 2.0) + (start_->y + start_->height / 2.0);
+  const double dx = cx - (last_->bbox[0] + last_->bbox[2] / 2.0), dy = cy - (last_->bbox[1] + last_->bbox[3] / 2.0);
+  last_->bbox[0] += static_cast<int>(std::lround(dx));
+  last_->bbox[1] += static_cast<int>(std::lround(dy));
+  last_->centroid = {last_->centroid[0] + dx, last_->centroid[1] + dy};
+}
+
 bool ColorBlobTracker::same_person(Context& ctx, const Blob& b) {
   if (!identity_.enabled()) return true;
   const cv::Mat* frame = ctx.in(kFrame);
@@ -275,6 +292,7 @@ void ColorBlobTracker::process(Context& ctx) {
     if (prob->type() != CV_8UC1)
       throw std::runtime_error("track.color_blob expects a mono8 probability image, got type " +
                                std::to_string(prob->type()));
+    follow_anchor(ctx);
     found = mean_shift(*prob);
     if (found && !same_person(ctx, *found)) found = at_prediction(ctx, *prob);  // someone else
   } else {

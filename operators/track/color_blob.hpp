@@ -8,6 +8,10 @@
 //                                             around the last position, as mean-shift (§4.1.2)
 //           frame (image, trigger, optional)  with `identity`: the BGR8 frame the probability
 //                                             image was computed from
+//           anchor (blobs, latest, optional)  probability image, with `person`: a person box
+//                                             that refines the last detection (track.hausdorff's
+//                                             match, a feedback edge); the track goes on from
+//                                             there, see below
 // Outputs:  blobs (blobs)  per frame the person as one blob (bbox, centroid, size, eccentricity,
 //                          theta, fill; color = `color`), or an empty list when not found
 //           person (blobs) with `person` set: the same blob with the bbox of `person` moved as
@@ -67,6 +71,17 @@
 // Events:   person.lost {missed, x, y}  the (lost_frames + 1)-th miss in a row; x, y = last position
 //           person.found {x, y, missed}  the first detection after person.lost
 //
+// The anchor (beyond the paper; §4.3 says the outline tells two persons of one colour apart):
+// mean-shift on a probability image slides towards a neighbour of the same colour a few pixels a
+// frame, and a contour searched around colour's result goes along. With an anchor the last
+// detection is moved to where the anchor's person box puts it (its box centre, less the offset
+// of `person`'s centre from `region`'s) before the prediction, so each frame's mean-shift starts
+// at the contour's match and the slide cannot add up over frames by more than the contour lets
+// it. Only a detection of the frame before counts (no misses since: the anchor refines that
+// detection), and an empty anchor (no contour match) leaves the track alone. Measured on
+// TUD-Campus and PETS09-S2L1 it does worse than without (docs/person-following-eval.md, sixth
+// round: the contour searched around colour drifts with it); unconnected, nothing changes.
+//
 // Misses are debounced here (DESIGN §7: more than five frames in a row, as in the paper), so a
 // flickering segmentation never reaches the skill layer. Without a track (at the start and after
 // person.lost) the probability image is searched whole: the largest connected region of non-zero
@@ -86,6 +101,7 @@ class ColorBlobTracker final : public Node {
   static constexpr In<Masks> kMasks{0};
   static constexpr In<cv::Mat> kImage{1};
   static constexpr In<cv::Mat> kFrame{2};
+  static constexpr In<Blobs> kAnchor{3};
   static constexpr Out<Blobs> kBlobs{0};
   static constexpr Out<Blobs> kPerson{1};
   static NodeSpec spec();
@@ -96,6 +112,7 @@ class ColorBlobTracker final : public Node {
  private:
   std::optional<Blob> largest_blob(const cv::Mat& mask) const;
   std::optional<Blob> mean_shift(const cv::Mat& prob);
+  void follow_anchor(Context& ctx);
   bool same_person(Context& ctx, const Blob& b);
   std::optional<Blob> at_prediction(Context& ctx, const cv::Mat& prob);
   std::optional<Blob> settle(const cv::Mat& prob, cv::Rect window, double min_mass, int steps);

@@ -1,7 +1,8 @@
 // track.color_blob: the largest blob's centre of gravity, person.lost after exactly six missed
 // frames (more than lost_frames = 5) and person.found on re-detection, mean-shift on a probability
 // image that keeps its target beside a larger distractor, the constant-velocity prediction, and the
-// appearance identity test that refuses a second person of the same colour mass.
+// appearance identity test that refuses a second person of the same colour mass, and the anchor
+// (a contour's match) that moves the track.
 
 #include <cmath>
 
@@ -232,6 +233,39 @@ TEST(ColorBlobTracker, RedetectMassRefusesAWeakRegionAfterTheLoss) {
       EXPECT_EQ(count_events(h.all_events(), "person.found"), 1);
     }
   }
+}
+
+TEST(ColorBlobTracker, AnchorMovesTheTrackToTheContoursMatch) {
+  // Two persons of one colour 60 px apart (beyond the search window of 1.5 × 24 px). The track
+  // is on A (x 40). An anchor person box on B (what the contour matched) moves the last detection
+  // there, so the next mean-shift starts on B; without the anchor, with an empty one (no contour
+  // match), or after a missed frame, the track stays on A.
+  const json params = {{"region", {28, 48, 24, 24}}, {"size", "region"}, {"person", {20, 30, 40, 80}}};
+  cv::Mat two = probability({40, 60}, false);
+  probability({100, 60}, false)(cv::Rect(88, 48, 24, 24)).copyTo(two(cv::Rect(88, 48, 24, 24)));
+  Blob person_on_b;
+  person_on_b.bbox = {80, 30, 40, 80};  // the person box with its torso on B (x 100)
+  const Blobs on_b{person_on_b};
+  for (const int setting : {0, 1, 2, 3}) {  // anchor on B / none / empty / after a miss
+    SCOPED_TRACE("setting " + std::to_string(setting));
+    NodeHarness h = tracker(params);
+    EXPECT_NEAR(step_prob(h, probability({40, 60}, false)).x, 39.5, 0.5);
+    if (setting == 3) {
+      EXPECT_EQ(step_prob(h, cv::Mat(120, 200, CV_8UC1, cv::Scalar(0))).x, -1);
+    }
+    if (setting == 0 || setting == 3) h.push("anchor", on_b);
+    if (setting == 2) h.push("anchor", Blobs{});
+    const double x = step_prob(h, two).x;
+    EXPECT_NEAR(x, setting == 0 ? 99.5 : 39.5, 0.5);
+    if (setting == 0) {
+      EXPECT_NEAR(h.out<Blobs>("person")->at(0).bbox[0], 80, 1);
+    }
+  }
+  NodeHarness no_person = tracker({{"region", {28, 48, 24, 24}}, {"size", "region"}});
+  step_prob(no_person, probability({40, 60}, false));
+  no_person.push("anchor", on_b);
+  no_person.push("image", two);
+  EXPECT_FALSE(no_person.step());  // an anchor is a person box: it needs `person`
 }
 
 }  // namespace
