@@ -1,5 +1,7 @@
 #pragma once
 // track.color_blob — the person's position from a colour segmentation (paper §4.1).
+// color_blob.cpp: the node (tracking state, events); color_blob_search.cpp: finding the blob in
+// one image (largest region, mean-shift).
 //
 // Inputs:   masks (mask, trigger, optional)   binary image of color.ncc_model: the centre of
 //                                             gravity of the largest blob is the person (§4.1.1)
