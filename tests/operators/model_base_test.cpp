@@ -51,7 +51,7 @@ TEST(ModelBase, TheShippedBaseLoadsWithEveryTypeOfThePaper) {
 // visible area at that range (540 px focal length), the shape from its outline.
 // Solid objects' outlines are convex (solidity ≈ 0.97, notch ≈ 0.02), a bottle's neck makes it less.
 Blob silhouette(const std::string& color, double realsize, int w, int h, double fill, double theta = 0,
-                double solidity = 0.97) {
+                double solidity = 0.97, double notch = 0.02) {
   const double px_per_m2 = (540 / 3.7) * (540 / 3.7);
   Blob b =
       make_blob(color, realsize * px_per_m2, std::max(w, h) / static_cast<double>(std::min(w, h)), {300, 200, w, h});
@@ -59,7 +59,7 @@ Blob silhouette(const std::string& color, double realsize, int w, int h, double 
   b.fill = fill;
   b.theta = theta;
   b.solidity = solidity;
-  b.notch = 0.02;
+  b.notch = notch;
   return b;
 }
 
@@ -68,13 +68,13 @@ TEST(ModelBase, TheShippedBaseNamesEachSimulatorObjectOnce) {
   ASSERT_TRUE(load_model_base(FOVEA_SOURCE_DIR "/graphs/models/objects.json", base).empty());
   const double up = std::numbers::pi / 2;
   const std::vector<std::pair<std::string, Blob>> seen{
-      {"ball", silhouette("red", 0.035, 32, 32, 1.27)},                // 0.21 m ball
-      {"bottle", silhouette("green", 0.019, 12, 44, 1.25, up, 0.85)},  // 0.08 x 0.3 m bottle
-      {"trashcan", silhouette("blue", 0.22, 51, 90, 1.1, up)},         // 0.35 x 0.6 m, rim darker
-      {"cylinder", silhouette("yellow", 0.13, 36, 78, 1.08, up)},      // 0.25 x 0.5 m
-      {"block", silhouette("green", 0.1, 50, 52, 1.1)},                // 0.3 m cube
-      {"palette", silhouette("brown", 0.5, 180, 60, 1.15)},            // 1.2 x 0.8 x 0.15 m
-      {"table", silhouette("brown", 0.3, 200, 80, 2.5)},               // top and legs
+      {"ball", silhouette("red", 0.035, 32, 32, 1.27)},                      // 0.21 m ball
+      {"bottle", silhouette("green", 0.019, 12, 44, 1.25, up, 0.85, 0.17)},  // 0.08 x 0.3 m, its neck
+      {"trashcan", silhouette("blue", 0.22, 51, 90, 1.1, up)},               // 0.35 x 0.6 m, rim darker
+      {"cylinder", silhouette("yellow", 0.13, 36, 78, 1.08, up)},            // 0.25 x 0.5 m
+      {"block", silhouette("green", 0.1, 50, 52, 1.1)},                      // 0.3 m cube
+      {"palette", silhouette("brown", 0.5, 180, 60, 1.15)},                  // 1.2 x 0.8 x 0.15 m
+      {"table", silhouette("brown", 0.3, 200, 80, 2.5)},                     // top and legs
   };
   for (const auto& [type, blob] : seen) {
     std::vector<std::string> fits;
@@ -108,6 +108,18 @@ TEST(ModelBase, TwoObjectsInOneBlobAreNoObject) {
   EXPECT_EQ(names(), std::vector<std::string>{"balloon"});
   round.notch = 0.2;
   EXPECT_EQ(names(), std::vector<std::string>{});
+}
+
+// A ball or a block mostly behind a nearer object leaves a sliver of a bottle's size and
+// elongation; what it lacks is the bottle's neck, a notch of at least 0.1 (docs/object-models.md).
+TEST(ModelBase, ASliverWithoutANeckIsNoBottle) {
+  ModelBase base;
+  ASSERT_TRUE(load_model_base(FOVEA_SOURCE_DIR "/graphs/models/objects.json", base).empty());
+  const double up = std::numbers::pi / 2;
+  const ObjectModel* bottle = base.find("bottle");
+  ASSERT_NE(bottle, nullptr);
+  EXPECT_TRUE(bottle->fits(silhouette("green", 0.019, 12, 44, 1.25, up, 0.85, 0.17), -0.52));
+  EXPECT_FALSE(bottle->fits(silhouette("green", 0.012, 20, 53, 1.72, up, 0.905, 0.07), -0.52));
 }
 
 TEST(ModelBase, BoundsInterpolateLinearlyOverTiltAndClampOutside) {
