@@ -35,6 +35,9 @@ NodeSpec ColorBlobTracker::spec() {
       .number("occlusion", 0, 0, 1, "a detection with less mass than this × the mean mass is a miss (0 = off)")
       .number("redetect_mass", 0, 0, 1,
               "size region, after person.lost: a detection needs this × the mean mass before the loss (0 = any)")
+      .flag("redetect_near", false,
+            "probability image, after person.lost: search where the track was lost first; the whole image only "
+            "after lost_frames + 1 more misses and when nothing is there")
       .number("identity", 0, 0, 1,
               "size region: a detection less like the person than this × its recent similarity is a miss (0 = off)")
       .number("identity_sampling", 0, 0, 1e6,
@@ -64,6 +67,7 @@ void ColorBlobTracker::configure(const Params& p) {
   smoothing_ = p.get<double>("smoothing");
   occlusion_ = p.get<double>("occlusion");
   redetect_mass_ = p.get<double>("redetect_mass");
+  redetect_near_ = p.get<bool>("redetect_near");
   mean_mass_ = 0;
   start_ = parse_region(p.at("region"), "track.color_blob: region");
   fixed_size_ = p.get<std::string>("size") == "region";

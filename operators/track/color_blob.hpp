@@ -51,6 +51,13 @@
 //                  delays the jump: once lost, the largest region of the colour anywhere is taken,
 //                  however weak; with it a re-detection needs the evidence a tracked detection
 //                  needs (the occlusion fraction), since there is no position to support it
+//           redetect_near (bool, default false)  probability image: after person.lost, search
+//                  first in the tracking window (`window` × the last box) at the position the
+//                  track was predicted at in the frame it was lost (constant_velocity; else the
+//                  last position), with the redetect_mass test, and the whole image only when
+//                  that finds nothing; for as many frames as the loss took (lost_frames + 1)
+//                  the whole image is not searched at all (beyond the paper; see "Re-detection
+//                  near the loss" below)
 //           identity (number 0..1, default 0)  size region, with the frame: a detection whose
 //                  appearance (r–g–I histogram of its box in the frame, Bhattacharyya coefficient
 //                  against a reference learnt only while the person is clearly seen) is below this
@@ -84,10 +91,18 @@
 // TUD-Campus and PETS09-S2L1 it does worse than without (docs/person-following-eval.md, sixth
 // round: the contour searched around colour drifts with it); unconnected, nothing changes.
 //
+// Re-detection near the loss: a person who was hidden reappears where it was hidden, while the
+// largest region of the colour elsewhere in the frame is often someone else (or a ghost of
+// track.foreground's stale background). The velocity is not extrapolated after the loss: the
+// misses that led to it (an occluder, a window that slid) are what makes it untrustworthy, so the
+// search stays at the last predicted position instead of carrying on. Every value is one the
+// tracker already has: the window, the redetect_mass test, the lost_frames count.
+//
 // Misses are debounced here (DESIGN §7: more than five frames in a row, as in the paper), so a
 // flickering segmentation never reaches the skill layer. Without a track (at the start and after
 // person.lost) the probability image is searched whole: the largest connected region of non-zero
-// probability seeds the window.
+// probability seeds the window (with redetect_near, after the loss, only once the window where the
+// track was lost has found nothing).
 
 #include <optional>
 
@@ -114,6 +129,7 @@ class ColorBlobTracker final : public Node {
  private:
   std::optional<Blob> largest_blob(const cv::Mat& mask) const;
   std::optional<Blob> mean_shift(const cv::Mat& prob);
+  std::optional<Blob> near_loss(const cv::Mat& prob, bool& only_here);
   void follow_anchor(Context& ctx);
   bool same_person(Context& ctx, const Blob& b);
   std::optional<Blob> at_prediction(Context& ctx, const cv::Mat& prob);
@@ -127,6 +143,7 @@ class ColorBlobTracker final : public Node {
   std::string mask_name_, color_;
   int min_pixels_ = 50, lost_frames_ = 5, iterations_ = 10;
   double window_ = 1.5, smoothing_ = 1, occlusion_ = 0, redetect_mass_ = 0;
+  bool redetect_near_ = false;
   double mass_ = 0, mean_mass_ = 0;  // the last detection's probability mass, the running mean
   bool motion_ = false;
   bool fixed_size_ = false;      // size = region

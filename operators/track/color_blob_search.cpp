@@ -59,10 +59,27 @@ std::optional<Blob> ColorBlobTracker::mean_shift(const cv::Mat& prob) {
   }
   if (!last_ && start_ && !(*start_ & frame).empty())
     return settle(prob, *start_ & frame, 0, iterations_);  // the first frame: where the model was built
+  if (redetect_near_ && last_) {
+    bool only_here = false;
+    if (auto b = near_loss(prob, only_here)) return b;
+    if (only_here) return std::nullopt;
+  }
   // No track: the largest region of non-zero probability seeds the window.
   auto seed = largest_blob(prob > 0);
   if (!seed) return std::nullopt;
   return settle(prob, seed_window(*seed, frame), redetect_mass_ * mean_mass_, iterations_);
+}
+
+std::optional<Blob> ColorBlobTracker::near_loss(const cv::Mat& prob, bool& only_here) {
+  // The prediction of the frame of the loss (lost_frames + 1 misses), not extrapolated further.
+  const cv::Point2d at(last_->centroid[0], last_->centroid[1]);
+  const cv::Point2d c = motion_ ? at + velocity_ * (lost_frames_ + 1) : at;
+  const double w = std::max(8.0, last_->bbox[2] * window_), h = std::max(8.0, last_->bbox[3] * window_);
+  const cv::Rect window = cv::Rect(cvRound(c.x - w / 2), cvRound(c.y - h / 2), cvRound(w), cvRound(h)) &
+                          cv::Rect(0, 0, prob.cols, prob.rows);
+  // As many frames as the loss took, then the whole image as well.
+  only_here = missed_ < 2 * (lost_frames_ + 1);
+  return settle(prob, window, redetect_mass_ * mean_mass_, iterations_);
 }
 
 cv::Rect ColorBlobTracker::seed_window(const Blob& seed, const cv::Rect& frame) const {

@@ -2,12 +2,13 @@
 // frames (more than lost_frames = 5) and person.found on re-detection, mean-shift on a probability
 // image that keeps its target beside a larger distractor, the constant-velocity prediction, and the
 // appearance identity test that refuses a second person of the same colour mass, and the anchor
-// (a contour's match) that moves the track.
+// (a contour's match) that moves the track. The re-detection after person.lost:
+// color_blob_redetect_track_test.cpp.
 
 #include <cmath>
 
+#include "color_blob_test_support.hpp"
 #include "operators/track/appearance.hpp"
-#include "person_test_support.hpp"
 
 namespace fovea::testing {
 namespace {
@@ -99,21 +100,6 @@ TEST(ColorBlobTracker, PicksTheNamedMask) {
 
 // A probability image: a soft square target (255 in the middle, 128 at its rim) and, optionally,
 // a larger uniform distractor.
-cv::Mat probability(cv::Point target, bool distractor) {
-  cv::Mat p(120, 200, CV_8UC1, cv::Scalar(0));
-  p(cv::Rect(target.x - 12, target.y - 12, 24, 24)) = 128;
-  p(cv::Rect(target.x - 8, target.y - 8, 16, 16)) = 255;
-  if (distractor) p(cv::Rect(150, 10, 45, 100)) = 200;
-  return p;
-}
-
-cv::Point2d step_prob(NodeHarness& h, const cv::Mat& p) {
-  h.push("image", p);
-  EXPECT_TRUE(h.step()) << h.error();
-  const Blobs& b = blobs_of(h);
-  return b.empty() ? cv::Point2d(-1, -1) : cv::Point2d(b[0].centroid[0], b[0].centroid[1]);
-}
-
 TEST(ColorBlobTracker, MeanShiftFollowsTheTargetBesideALargerDistractor) {
   NodeHarness h = tracker();
   cv::Point target(40, 60);
@@ -206,33 +192,6 @@ TEST(ColorBlobTracker, OcclusionCoastsAndThePersonBoxMovesAlong) {
   NodeHarness plain = tracker({{"region", {28, 48, 24, 24}}});
   step_prob(plain, probability({40, 60}, false));
   EXPECT_TRUE(plain.out<Blobs>("person")->empty());  // no person box set
-}
-
-TEST(ColorBlobTracker, RedetectMassRefusesAWeakRegionAfterTheLoss) {
-  // The target stands at x 40 and vanishes for seven frames (lost after the sixth); meanwhile a
-  // weak region of its colour (20 × 20 px of value 40: 0.15 of the target's mass) lies at x 150.
-  // Without redetect_mass the lost tracker takes it at once; with 0.5 it waits for the target,
-  // which comes back at x 100, and reports person.found there.
-  for (const double redetect : {0.0, 0.5}) {
-    NodeHarness h =
-        tracker({{"region", {28, 48, 24, 24}}, {"size", "region"}, {"occlusion", 0.5}, {"redetect_mass", redetect}});
-    for (int i = 0; i < 3; ++i) step_prob(h, probability({40, 60}, false));
-    cv::Mat weak(120, 200, CV_8UC1, cv::Scalar(0));
-    weak(cv::Rect(140, 50, 20, 20)) = 40;
-    std::vector<double> xs;
-    for (int i = 0; i < 7; ++i) xs.push_back(step_prob(h, weak).x);
-    cv::Mat back = probability({100, 60}, false);
-    weak(cv::Rect(140, 50, 20, 20)).copyTo(back(cv::Rect(140, 50, 20, 20)));
-    xs.push_back(step_prob(h, back).x);
-    for (int i = 0; i < 6; ++i) EXPECT_EQ(xs[i], -1) << "redetect " << redetect << ", frame " << i;  // occluded
-    if (redetect == 0) {
-      EXPECT_NEAR(xs[6], 149.5, 1) << "the weak region, taken on the first search after the loss";
-    } else {
-      EXPECT_EQ(xs[6], -1) << "too weak to be the person";
-      EXPECT_NEAR(xs[7], 99.5, 1) << "the target again";
-      EXPECT_EQ(count_events(h.all_events(), "person.found"), 1);
-    }
-  }
 }
 
 TEST(ColorBlobTracker, AnchorMovesTheTrackToTheContoursMatch) {
