@@ -3,10 +3,12 @@
 
 #include <iostream>
 
+#include "engine/memory.hpp"
 #include "tools/cli.hpp"
 
 int main(int argc, char** argv) {
   using namespace fovea::cli;
+  fovea::keep_freed_memory();  // no page faults per frame once the graph runs (engine/memory.hpp)
   CLI::App app{"Fovea: a dataflow engine for robot vision and sensorimotor control.\n"
                "Graphs are JSON files (docs/graph-format.md); `fovea ops` lists the node types."};
   app.set_version_flag("--version", std::string("fovea ") + FOVEA_VERSION);

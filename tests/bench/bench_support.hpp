@@ -25,6 +25,7 @@
 #include "engine/control_server.hpp"
 #include "engine/control_socket.hpp"
 #include "engine/graph.hpp"
+#include "engine/memory.hpp"
 #include "engine/node.hpp"
 #include "engine/runtime.hpp"
 
@@ -257,6 +258,7 @@ class ServedSocket {
 // machine hits the engine and its baseline alike. Flags on the command line come later in argv,
 // so they override these defaults (Google Benchmark keeps the last value of a flag).
 inline int bench_main(int argc, char** argv) {
+  keep_freed_memory();  // as `fovea` does (engine/memory.hpp): engine and baselines alike
   static char repetitions[] = "--benchmark_repetitions=5";
   static char aggregates[] = "--benchmark_report_aggregates_only=true";
   static char interleave[] = "--benchmark_enable_random_interleaving=true";
