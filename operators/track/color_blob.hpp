@@ -135,6 +135,8 @@ class ColorBlobTracker final : public Node {
   std::optional<Blob> at_prediction(Context& ctx, const cv::Mat& prob);
   std::optional<Blob> settle(const cv::Mat& prob, cv::Rect window, double min_mass, int steps);
   cv::Rect seed_window(const Blob& seed, const cv::Rect& frame) const;
+  // The search window: the last box scaled by `window` (at least 8 px) centred on c, in the frame.
+  cv::Rect tracking_window(const cv::Point2d& c, const cv::Rect& frame) const;
   void out_person(Context& ctx, const Blob& b) const;
   cv::Point2d predicted() const;
   void detected(Context& ctx, const Blob& b);

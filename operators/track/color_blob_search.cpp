@@ -52,10 +52,7 @@ std::optional<Blob> ColorBlobTracker::largest_blob(const cv::Mat& mask) const {
 std::optional<Blob> ColorBlobTracker::mean_shift(const cv::Mat& prob) {
   const cv::Rect frame(0, 0, prob.cols, prob.rows);
   if (last_ && !lost_) {
-    const cv::Point2d c = predicted();
-    const double w = std::max(8.0, last_->bbox[2] * window_), h = std::max(8.0, last_->bbox[3] * window_);
-    return settle(prob, cv::Rect(cvRound(c.x - w / 2), cvRound(c.y - h / 2), cvRound(w), cvRound(h)) & frame,
-                  occlusion_ * mean_mass_, iterations_);
+    return settle(prob, tracking_window(predicted(), frame), occlusion_ * mean_mass_, iterations_);
   }
   if (!last_ && start_ && !(*start_ & frame).empty())
     return settle(prob, *start_ & frame, 0, iterations_);  // the first frame: where the model was built
@@ -74,12 +71,15 @@ std::optional<Blob> ColorBlobTracker::near_loss(const cv::Mat& prob, bool& only_
   // The prediction of the frame of the loss (lost_frames + 1 misses), not extrapolated further.
   const cv::Point2d at(last_->centroid[0], last_->centroid[1]);
   const cv::Point2d c = motion_ ? at + velocity_ * (lost_frames_ + 1) : at;
-  const double w = std::max(8.0, last_->bbox[2] * window_), h = std::max(8.0, last_->bbox[3] * window_);
-  const cv::Rect window = cv::Rect(cvRound(c.x - w / 2), cvRound(c.y - h / 2), cvRound(w), cvRound(h)) &
-                          cv::Rect(0, 0, prob.cols, prob.rows);
   // As many frames as the loss took, then the whole image as well.
   only_here = missed_ < 2 * (lost_frames_ + 1);
-  return settle(prob, window, redetect_mass_ * mean_mass_, iterations_);
+  return settle(prob, tracking_window(c, cv::Rect(0, 0, prob.cols, prob.rows)), redetect_mass_ * mean_mass_,
+                iterations_);
+}
+
+cv::Rect ColorBlobTracker::tracking_window(const cv::Point2d& c, const cv::Rect& frame) const {
+  const double w = std::max(8.0, last_->bbox[2] * window_), h = std::max(8.0, last_->bbox[3] * window_);
+  return cv::Rect(cvRound(c.x - w / 2), cvRound(c.y - h / 2), cvRound(w), cvRound(h)) & frame;
 }
 
 cv::Rect ColorBlobTracker::seed_window(const Blob& seed, const cv::Rect& frame) const {
