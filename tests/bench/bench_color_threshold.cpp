@@ -112,9 +112,7 @@ void BM_Memcpy(benchmark::State& state) {
 
 // Arg: the path (ops::ThresholdPath: 0 scalar reference, 1 baseline vector width = SSE2, 2 AVX2,
 // 3 AVX-512BW, 4 AVX-512 VBMI); only the paths this processor runs are registered.
-void run_threshold(benchmark::State& state, const std::vector<ops::ColorTest>& t) {
-  const auto path = static_cast<ops::ThresholdPath>(state.range(0));
-  state.SetLabel(ops::path_name(path));
+void run_threshold(benchmark::State& state, const std::vector<ops::ColorTest>& t, ops::ThresholdPath path) {
   std::vector<cv::Mat> masks;
   int64_t k = 0;
   for (auto _ : state) {
@@ -125,7 +123,13 @@ void run_threshold(benchmark::State& state, const std::vector<ops::ColorTest>& t
   state.SetBytesProcessed(state.iterations() * kFrameBytes);
 }
 
-void BM_Threshold(benchmark::State& state) { run_threshold(state, tests()); }
+ops::ThresholdPath path_arg(benchmark::State& state) {
+  const auto path = static_cast<ops::ThresholdPath>(state.range(0));
+  state.SetLabel(ops::path_name(path));
+  return path;
+}
+
+void BM_Threshold(benchmark::State& state) { run_threshold(state, tests(), path_arg(state)); }
 
 // One colour, one mask, on the widest path: the per-pixel test of each colour of the table alone
 // against the copy of the same frame. Arg: the colour's index in the table's name order.
@@ -142,22 +146,17 @@ const std::vector<std::string>& table_colors() {
 
 void BM_ThresholdOne(benchmark::State& state) {
   const std::string& name = table_colors().at(static_cast<size_t>(state.range(0)));
-  const auto t = tests({name});
-  std::vector<cv::Mat> masks;
-  int64_t k = 0;
-  for (auto _ : state) {
-    ops::threshold_colors(frames()[static_cast<size_t>(k++ % kDistinctFrames)], t, masks);
-    benchmark::DoNotOptimize(masks[0].data);
-    benchmark::ClobberMemory();
-  }
-  state.SetLabel(name + " " + ops::path_name(ops::threshold_paths().back()));
-  state.SetBytesProcessed(state.iterations() * kFrameBytes);
+  const ops::ThresholdPath best = ops::threshold_paths().back();
+  state.SetLabel(name + " " + ops::path_name(best));
+  run_threshold(state, tests({name}), best);
 }
 
 // The kernel's fixed work with 4 tests that have no bound at all (every pixel passes): loading and
 // deinterleaving the frame, widening, S, S − R, S − G, packing and storing 4 masks. What the
 // per-pixel tests add is BM_Threshold minus this; the bandwidth target is measured against BM_Copy.
-void BM_ThresholdFloor(benchmark::State& state) { run_threshold(state, std::vector<ops::ColorTest>(4)); }
+void BM_ThresholdFloor(benchmark::State& state) {
+  run_threshold(state, std::vector<ops::ColorTest>(4), path_arg(state));
+}
 
 void BM_InRange(benchmark::State& state) {
   const cv::Scalar lo[] = {{0, 0, 120}, {0, 100, 0}, {120, 0, 0}, {0, 140, 140}};
