@@ -22,6 +22,7 @@ json to_json(const Blob& b) {
   if (b.realsize) j["realsize"] = *b.realsize;
   if (b.solidity) j["solidity"] = *b.solidity;
   if (b.notch) j["notch"] = *b.notch;
+  if (b.side_cover) j["side_cover"] = *b.side_cover;
   if (b.part_of) j["part_of"] = *b.part_of;
   return j;
 }

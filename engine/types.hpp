@@ -46,10 +46,11 @@ struct Blob {
   double theta = 0;         // major-axis angle (rad)
   double fill = 1;          // bounding-box area / size, >= 1
   std::string color;
-  std::optional<double> realsize;  // m², when the frame has a pose and intrinsics
-  std::optional<double> solidity;  // size / convex hull area of its pixels, <= 1 (blob.extract)
-  std::optional<double> notch;     // deepest notch of the outline / sqrt(size), >= 0 (blob.extract)
-  std::optional<int> part_of;      // a part cut from the blob at this index of the same list
+  std::optional<double> realsize;    // m², when the frame has a pose and intrinsics
+  std::optional<double> solidity;    // size / convex hull area of its pixels, <= 1 (blob.extract)
+  std::optional<double> notch;       // deepest notch of the outline / sqrt(size), >= 0 (blob.extract)
+  std::optional<double> side_cover;  // fraction of its rows on one side a nearer object hides, 0–1 (blob.extract)
+  std::optional<int> part_of;        // a part cut from the blob at this index of the same list
 };
 using Blobs = std::vector<Blob>;
 json to_json(const Blob& b);

@@ -86,15 +86,16 @@ bool foot_hidden(const std::vector<int>& bottom, int x0, int rows, Covered cover
   return below / static_cast<double>(last - first + 1) <= kOwnFoot;
 }
 
-// Whether a nearer object hides a side of the blob (`side_cols`): beside the outermost pixel of
-// at least half of the blob's rows on one side `covered` holds within `cols` columns, and
-// something covered lies under the blob's lowest row on that side, within `2·cols` rows: its
-// foot is lower in the image, so it is nearer and the blob's side is its outline. A ball behind
-// a trashcan's edge leaves a sliver with a bottle's shape. `runs` are in the coordinates of a
-// mask whose top-left pixel is `origin`; `box` is in the frame's.
+// How much of a side of the blob a nearer object hides (`side_cover`, and `side_cols`' test): the
+// largest fraction of the blob's rows whose outermost pixel on one side has `covered` within `cols`
+// columns beside it, over the sides where something covered also lies under the blob's lowest row
+// (within `2·cols` rows, from half a width inside to half a width beyond that side): its foot is
+// lower in the image, so it is nearer and the blob's side is its outline. 0 when no side is so.
+// A ball behind a trashcan's edge leaves a sliver with a bottle's shape. `runs` are in the
+// coordinates of a mask whose top-left pixel is `origin`; `box` is in the frame's.
 template <class Covered>
-bool side_hidden(const std::vector<const ComponentRun*>& runs, cv::Point origin, const std::array<int, 4>& box,
-                 int cols, Covered covered) {
+double side_cover(const std::vector<const ComponentRun*>& runs, cv::Point origin, const std::array<int, 4>& box,
+                  int cols, Covered covered) {
   const auto h = static_cast<size_t>(box[3]);
   std::vector<int> left(h, std::numeric_limits<int>::max()), right(h, std::numeric_limits<int>::min());
   for (const ComponentRun* r : runs) {
@@ -103,6 +104,7 @@ bool side_hidden(const std::vector<const ComponentRun*>& runs, cv::Point origin,
     right[i] = std::max(right[i], r->e - 1 + origin.x);
   }
   const int bottom = box[1] + box[3] - 1, half = box[2] / 2;
+  double cover = 0;
   for (const int side : {-1, 1}) {
     size_t touched = 0, rows = 0;
     for (size_t i = 0; i < h; ++i) {
@@ -113,13 +115,22 @@ bool side_hidden(const std::vector<const ComponentRun*>& runs, cv::Point origin,
       for (int d = 1; d <= cols && !any; ++d) any = covered(edge + side * d, y);
       touched += any;
     }
-    if (touched == 0 || 2 * touched < rows) continue;
+    const double fraction = rows == 0 ? 0.0 : static_cast<double>(touched) / static_cast<double>(rows);
+    if (fraction <= cover) continue;  // the foot is looked at only for a side that would count more
     const int x0 = side < 0 ? box[0] - half : box[0] + half, x1 = side < 0 ? box[0] + half : box[0] + box[2] + half;
-    for (int y = bottom + 1; y <= bottom + 2 * cols; ++y)
-      for (int x = x0; x < x1; ++x)
-        if (covered(x, y)) return true;
+    bool nearer = false;
+    for (int y = bottom + 1; y <= bottom + 2 * cols && !nearer; ++y)
+      for (int x = x0; x < x1 && !nearer; ++x) nearer = covered(x, y);
+    if (nearer) cover = fraction;
   }
-  return false;
+  return cover;
+}
+
+// `side_cols`: a nearer object hides half of the blob's rows on one side.
+template <class Covered>
+bool side_hidden(const std::vector<const ComponentRun*>& runs, cv::Point origin, const std::array<int, 4>& box,
+                 int cols, Covered covered) {
+  return side_cover(runs, origin, box, cols, covered) >= 0.5;
 }
 
 // Whether a mask other than `own` has a pixel at (x, y) (masks of another size: where they overlap).
@@ -237,6 +248,7 @@ bool cut_parts(const cv::Mat& region, const cv::Mat& whole, cv::Point origin, in
                                  foot_hidden(bottom, b.bbox[0], limits.foot_rows, covered)))
       continue;
     if (limits.side_cols > 0 && side_hidden(own, origin, b.bbox, limits.side_cols, other)) continue;
+    if (limits.cover_cols > 0) b.side_cover = side_cover(own, origin, b.bbox, limits.cover_cols, other);
     // A part that is cut again gives way to its own parts: one reading of each piece of the blob.
     const bool again = level + 1 < kCutLevels && to_cut(b, limits);
     if (!again || !cut_parts(piece, whole, origin, level + 1, masks, index, limits, parts))
@@ -283,6 +295,10 @@ void mask_blobs(const Masks& masks, size_t index, const BlobLimits& limits, Scra
   for (const auto& [coarse, ci] : kept) {
     const auto runs = runs_of(scratch, ci);
     Found f{blob_of(scratch.components[ci], runs, {0, 0}, m.name), index, {}};
+    if (limits.cover_cols > 0) {
+      const auto other = [&](int x, int y) { return other_mask_at(masks, index, x, y); };
+      f.blob.side_cover = side_cover(runs, {0, 0}, f.blob.bbox, limits.cover_cols, other);
+    }
     if (to_cut(f.blob, limits)) {
       cv::Point origin;
       const cv::Mat region = region_mask(runs, f.blob.bbox, origin);
@@ -341,6 +357,10 @@ NodeSpec BlobExtract::spec() {
                "drop blobs with another mask within this many columns beside half of their rows on one side, "
                "and under their foot there (behind a nearer object); 0 = off",
                true)
+      .integer("cover_cols", 4, 0, {},
+               "columns beside a blob searched for a nearer object for its side_cover feature (the fraction of "
+               "its rows on one side that the object hides); 0 = no side_cover",
+               true)
       .number("split_solidity", 0, 0, 1,
               "also cut blobs with solidity below this at their notches (two overlapping objects of one colour); "
               "the parts follow the blobs with part_of; 0 = off",
@@ -360,6 +380,7 @@ void BlobExtract::update(const Params& p) {
   limits_.edge_margin = p.get<int>("edge_margin");
   limits_.foot_rows = p.get<int>("foot_rows");
   limits_.side_cols = p.get<int>("side_cols");
+  limits_.cover_cols = p.get<int>("cover_cols");
   limits_.split_below = p.get<double>("split_solidity");
   limits_.split_notch = p.get<double>("split_notch");
   limits_.split_depth = p.get<double>("split_depth");

@@ -25,6 +25,8 @@
 //                        (within 2·side_cols rows): a nearer object hides that side, and what is left
 //                        of the object has neither its size nor its shape (a ball's sliver beside a
 //                        trashcan is a bottle)
+//           cover_cols   (int ≥ 0, default 4, dynamic)  the same search beside and under a blob, kept
+//                        as a feature instead of a filter: `side_cover` (below). 0 = no side_cover
 //           split_solidity (number 0–1, default 0 = off, dynamic)  a blob whose solidity is below
 //                        this is also cut at its notches (split.hpp) into parts, which follow every
 //                        whole blob in the output with `part_of` = the index of theirs. Two objects
@@ -64,6 +66,12 @@
 //   from its four sides (each row's outer ends, each column's top and bottom), so holes inside the
 //   blob (a trashcan's dark rim band) are no notches. A sphere's image has none: a ball merged with
 //   an object of its colour, or two cylinders that overlap little (solidity near 1), has one;
+// * side_cover = the largest fraction of the blob's rows whose outermost pixel on one side has
+//   another mask within `cover_cols` columns, over the sides where that mask also reaches under the
+//   blob's foot (so it is nearer); 0 when none does (beyond the paper). A nearer object hides that
+//   side: a ball's sliver beside a trashcan has a bottle's shape and a side_cover near 1. A feature,
+//   not a filter like `side_cols`: an object standing beside a nearer one in the image is still
+//   itself, so only the models a sliver can imitate bound it (the bottle's);
 // * realsize (m²) = N · pixel_area_at(d): the area the blob covers on a plane facing the camera at
 //   the depth d of the floor point seen by the blob's bottom-centre pixel (where an object resting
 //   on the floor touches it). Absent without a robot, without a tilt in the frame's pose, or when
@@ -88,6 +96,7 @@ struct BlobLimits {
   int edge_margin = 0;     // pixels; a blob whose box comes closer to the mask's edge is dropped
   int foot_rows = 0;       // rows under a blob searched for other masks (a hidden foot); 0 = off
   int side_cols = 0;       // columns beside a blob searched for a nearer object hiding its side; 0 = off
+  int cover_cols = 0;      // the same for the side_cover feature; 0 = no side_cover
   double split_below = 0;  // solidity under which a blob is also cut at its notches; 0 = off
   double split_notch = 0;  // notch from which a blob is also cut; 0 = off
   double split_depth = 4;  // pixels: the shallowest notch of a cut

@@ -11,10 +11,10 @@ namespace fovea {
 
 const std::vector<std::pair<const char*, Feature>>& feature_names() {
   static const std::vector<std::pair<const char*, Feature>> names{
-      {"size", Feature::size},     {"realsize", Feature::realsize}, {"eccentricity", Feature::eccentricity},
-      {"fill", Feature::fill},     {"theta", Feature::theta},       {"width", Feature::width},
-      {"height", Feature::height}, {"aspect", Feature::aspect},     {"solidity", Feature::solidity},
-      {"notch", Feature::notch}};
+      {"size", Feature::size},     {"realsize", Feature::realsize},    {"eccentricity", Feature::eccentricity},
+      {"fill", Feature::fill},     {"theta", Feature::theta},          {"width", Feature::width},
+      {"height", Feature::height}, {"aspect", Feature::aspect},        {"solidity", Feature::solidity},
+      {"notch", Feature::notch},   {"side_cover", Feature::side_cover}};
   return names;
 }
 
@@ -38,6 +38,7 @@ std::optional<double> feature_value(const Blob& b, Feature f) {
       return static_cast<double>(b.bbox[3]) / b.bbox[2];
     case Feature::solidity: return b.solidity;
     case Feature::notch: return b.notch;
+    case Feature::side_cover: return b.side_cover;
   }
   return std::nullopt;
 }

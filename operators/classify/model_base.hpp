@@ -23,8 +23,8 @@ inline constexpr const char* kNoType = "notype";
 inline constexpr const char* kNoColor = "nocolor";
 
 // The shape features a model may bound (DESIGN §13 names; width, height and aspect from the bbox;
-// solidity and notch from blob.extract, beyond the paper).
-enum class Feature { size, realsize, eccentricity, fill, theta, width, height, aspect, solidity, notch };
+// solidity, notch and side_cover from blob.extract, beyond the paper).
+enum class Feature { size, realsize, eccentricity, fill, theta, width, height, aspect, solidity, notch, side_cover };
 const std::vector<std::pair<const char*, Feature>>& feature_names();
 const char* to_string(Feature f);
 // The feature's value for a blob; nullopt when the blob lacks it (realsize without a pose).

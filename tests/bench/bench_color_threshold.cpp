@@ -298,6 +298,7 @@ void BM_SegmentDirect(benchmark::State& state) {
   const auto t = tests();
   ops::BlobLimits limits;
   limits.min_size = kMinSize, limits.max_blobs = kMaxBlobs;
+  limits.cover_cols = 4;  // the node's default: side_cover, as in the graph
   std::vector<cv::Mat> masks;
   int64_t count = 0, pixels = 0;
   for (auto _ : state) {

@@ -243,6 +243,33 @@ TEST(BlobExtract, SideColsDropABlobWhoseSideANearerObjectHides) {
   EXPECT_EQ(reds({{"side_cols", 4}}), 0);
 }
 
+TEST(BlobExtract, SideCoverIsTheFractionOfASideANearerObjectHides) {
+  // The sliver and trashcan of SideColsDropABlobWhoseSideANearerObjectHides: as a feature the
+  // sliver stays, with the share of its rows the trashcan hides.
+  cv::Mat red = blank(), yellow = blank();
+  red(cv::Rect(143, 60, 20, 50)).setTo(255);
+  yellow(cv::Rect(100, 40, 40, 120)).setTo(255);
+  const auto cover = [&](json params) {
+    std::optional<double> c;
+    int reds = 0;
+    for (const auto& b : extract({{"yellow", yellow}, {"red", red}}, std::move(params)))
+      if (b.color == "red") c = b.side_cover, ++reds;
+    EXPECT_EQ(reds, 1) << "a feature, not a filter";
+    return c;
+  };
+  EXPECT_EQ(cover(json::object()), 1.0) << "default: 4 columns";
+  EXPECT_EQ(cover({{"cover_cols", 2}}), 0.0) << "the gap is wider than 2 columns";
+  EXPECT_EQ(cover({{"cover_cols", 0}}), std::nullopt) << "off";
+  // 24 of its 50 rows beside the trashcan.
+  yellow = blank();
+  yellow(cv::Rect(100, 86, 40, 74)).setTo(255);
+  EXPECT_DOUBLE_EQ(cover(json::object()).value(), 24.0 / 50.0);
+  // The trashcan ending above the sliver's foot is farther: it hides nothing of the sliver.
+  yellow = blank();
+  yellow(cv::Rect(100, 20, 40, 80)).setTo(255);
+  EXPECT_EQ(cover(json::object()), 0.0);
+}
+
 // Two overlapping rectangles of one colour: a farther one (columns 40..79, rows 20..79) and a
 // nearer one in front of its lower right (columns 60..119, rows 50..129).
 cv::Mat two_objects_of_one_colour() {
