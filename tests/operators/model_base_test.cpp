@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <numbers>
 #include <optional>
+#include <stdexcept>
 
 #include "engine/graph.hpp"
 #include "object_test_support.hpp"
@@ -51,7 +52,7 @@ TEST(ModelBase, TheShippedBaseLoadsWithEveryTypeOfThePaper) {
 // visible area at that range (540 px focal length), the shape from its outline.
 // Solid objects' outlines are convex (solidity ≈ 0.97, notch ≈ 0.02), a bottle's neck makes it less.
 Blob silhouette(const std::string& color, double realsize, int w, int h, double fill, double theta = 0,
-                double solidity = 0.97, double notch = 0.02) {
+                double solidity = 0.97, double notch = 0.02, double side_cover = 0) {
   const double px_per_m2 = (540 / 3.7) * (540 / 3.7);
   Blob b =
       make_blob(color, realsize * px_per_m2, std::max(w, h) / static_cast<double>(std::min(w, h)), {300, 200, w, h});
@@ -60,6 +61,7 @@ Blob silhouette(const std::string& color, double realsize, int w, int h, double 
   b.theta = theta;
   b.solidity = solidity;
   b.notch = notch;
+  b.side_cover = side_cover;
   return b;
 }
 
@@ -110,16 +112,36 @@ TEST(ModelBase, TwoObjectsInOneBlobAreNoObject) {
   EXPECT_EQ(names(), std::vector<std::string>{});
 }
 
+// The shipped base's bottle, for the slivers below.
+const ObjectModel& shipped_bottle() {
+  static const ModelBase base = [] {
+    ModelBase b;
+    EXPECT_TRUE(load_model_base(FOVEA_SOURCE_DIR "/graphs/models/objects.json", b).empty());
+    return b;
+  }();
+  const ObjectModel* bottle = base.find("bottle");
+  if (bottle == nullptr) throw std::runtime_error("the shipped model base has no bottle");
+  return *bottle;
+}
+
 // A ball or a block mostly behind a nearer object leaves a sliver of a bottle's size and
 // elongation; what it lacks is the bottle's neck, a notch of at least 0.1 (docs/object-models.md).
 TEST(ModelBase, ASliverWithoutANeckIsNoBottle) {
-  ModelBase base;
-  ASSERT_TRUE(load_model_base(FOVEA_SOURCE_DIR "/graphs/models/objects.json", base).empty());
   const double up = std::numbers::pi / 2;
-  const ObjectModel* bottle = base.find("bottle");
-  ASSERT_NE(bottle, nullptr);
-  EXPECT_TRUE(bottle->fits(silhouette("green", 0.019, 12, 44, 1.25, up, 0.85, 0.17), -0.52));
-  EXPECT_FALSE(bottle->fits(silhouette("green", 0.012, 20, 53, 1.72, up, 0.905, 0.07), -0.52));
+  EXPECT_TRUE(shipped_bottle().fits(silhouette("green", 0.019, 12, 44, 1.25, up, 0.85, 0.17), -0.52));
+  EXPECT_FALSE(shipped_bottle().fits(silhouette("green", 0.012, 20, 53, 1.72, up, 0.905, 0.07), -0.52));
+}
+
+// A ball mostly behind a trashcan's rim keeps a notch from the rim's outline (tuning seed 2000147):
+// what gives it away is its side, the nearer trashcan's outline (blob.extract's side_cover).
+TEST(ModelBase, ASliverBesideANearerObjectIsNoBottle) {
+  const double up = std::numbers::pi / 2;
+  const ObjectModel& bottle = shipped_bottle();
+  EXPECT_TRUE(bottle.fits(silhouette("red", 0.016, 20, 55, 1.76, up, 0.84, 0.15, 0.0), -0.52));
+  EXPECT_FALSE(bottle.fits(silhouette("red", 0.016, 20, 55, 1.76, up, 0.84, 0.15, 0.9), -0.52));
+  Blob unknown = silhouette("red", 0.016, 20, 55, 1.76, up, 0.84, 0.15);
+  unknown.side_cover.reset();
+  EXPECT_FALSE(bottle.fits(unknown, -0.52)) << "restrictive: a feature it cannot check fails";
 }
 
 TEST(ModelBase, BoundsInterpolateLinearlyOverTiltAndClampOutside) {
