@@ -7,6 +7,9 @@
 
 namespace fovea::ops {
 
+// The coefficient Σ√(a·b) itself: cv::compareHist's HISTCMP_BHATTACHARYYA takes only CV_32F
+// histograms and returns the distance √(1 − Σ√(a·b)/√(Σa·Σb)), so these double histograms would be
+// converted every frame and the coefficient recovered from the distance.
 double bhattacharyya_coefficient(const cv::Mat& a, const cv::Mat& b) {
   CV_Assert(a.size() == b.size() && a.type() == CV_64FC1 && b.type() == CV_64FC1);
   double sum = 0;
