@@ -1,0 +1,131 @@
+#!/usr/bin/env python3
+"""Where a model bound of graphs/models/objects.json lies against the classifications of tuning runs,
+and what moving it costs (docs/object-models.md, docs/table-1.md).
+
+Reads folders written by
+  fovea eval-recognition --seed 2 ... --dump DIR
+(per run: <name>.truth.jsonl and <name>.objects.jsonl; any recognition graph will do, the features
+come from the classified objects). A classification is right when an object of its type and colour
+in view has the classified centroid inside its box + 12 px (as eval-recognition counts).
+
+  quantiles TYPE DIR...      per feature, the quantiles of the right classifications of TYPE and
+                             the range of the false ones
+  cost TYPE FEATURE LO HI DIR...
+                             what bounding FEATURE of TYPE to [LO, HI] removes: false frames, right
+                             frames, and the objects no longer named in any frame of their run.
+                             Only removal is seen: a blob that then fits another model, or a cut
+                             part the classifier then reads, needs a run with the changed base.
+"""
+import argparse
+import glob
+import json
+import os
+
+FEATURES = ("size", "realsize", "eccentricity", "fill", "notch", "solidity", "side_cover", "aspect")
+
+
+def value(obj, feature):
+    if feature == "aspect":
+        return obj["bbox"][3] / obj["bbox"][2]
+    return obj.get(feature)
+
+
+def inside(truth, point, margin=12):
+    x, y, w, h = truth["box"]
+    return x - margin <= point[0] <= x + w + margin and y - margin <= point[1] <= y + h + margin
+
+
+def runs(dirs):
+    """Per run: (name, {seq: truth objects in view}, [(seq, classified object)])."""
+    for d in dirs:
+        for tf in sorted(glob.glob(os.path.join(d, "*.truth.jsonl"))):
+            stem = tf[: -len(".truth.jsonl")]
+            truth = {}
+            with open(tf) as f:
+                for line in f:
+                    frame = json.loads(line)
+                    truth[frame["seq"]] = [t for t in frame["objects"] if t["visible"] >= 4]
+            named = []
+            with open(stem + ".objects.jsonl") as f:
+                for line in f:
+                    p = json.loads(line)
+                    if p.get("port") == "objects":
+                        named.extend((p["seq"], o) for o in p["value"])
+            yield os.path.basename(stem), truth, named
+
+
+def matches(obj, seen):
+    return [t["index"] for t in seen if t["type"] == obj["type"] and t["color"] == obj["color"] and inside(t, obj["centroid"])]
+
+
+def quantiles(args):
+    right, false = {f: [] for f in FEATURES}, {f: [] for f in FEATURES}
+    for _, truth, named in runs(args.dirs):
+        for seq, o in named:
+            if o["type"] != args.type:
+                continue
+            into = right if matches(o, truth.get(seq, [])) else false
+            for f in FEATURES:
+                v = value(o, f)
+                if v is not None:
+                    into[f].append(v)
+
+    def q(v, p):
+        return v[min(len(v) - 1, int(p * len(v)))]
+
+    for f in FEATURES:
+        r = sorted(right[f])
+        if not r:
+            continue
+        line = f"{f:12s} right n={len(r)} min {r[0]:.3f} 0.1% {q(r, .001):.3f} 1% {q(r, .01):.3f} " \
+               f"50% {q(r, .5):.3f} 99% {q(r, .99):.3f} 99.9% {q(r, .999):.3f} max {r[-1]:.3f}"
+        if false[f]:
+            line += f" | false n={len(false[f])} {min(false[f]):.3f}..{max(false[f]):.3f}"
+        print(line)
+
+
+def cost(args):
+    false_removed = right_removed = 0
+    lost = []
+    for name, truth, named in runs(args.dirs):
+        before, after = set(), set()
+        for seq, o in named:
+            v = value(o, args.feature) if o["type"] == args.type else None
+            keep = o["type"] != args.type or (v is not None and args.lo <= v <= args.hi)
+            hits = matches(o, truth.get(seq, []))
+            if hits:
+                before.update(hits)
+                if keep:
+                    after.update(hits)
+                else:
+                    right_removed += 1
+            elif not keep:
+                false_removed += 1
+        lost.extend(f"{name}#{i}" for i in sorted(before - after))
+    print(f"{args.type} {args.feature} in [{args.lo}, {args.hi}]: false frames removed {false_removed}, "
+          f"right frames removed {right_removed}, objects lost {len(lost)}" + (": " + " ".join(lost) if lost else ""))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="command", required=True)
+    a = sub.add_parser("quantiles", help="feature quantiles of a type's right and false classifications")
+    a.add_argument("type")
+    a.add_argument("dirs", nargs="+", metavar="DIR")
+    a.set_defaults(run=quantiles)
+    b = sub.add_parser("cost", help="what a tighter bound removes")
+    b.add_argument("type")
+    b.add_argument("feature", choices=FEATURES)
+    b.add_argument("lo", type=float)
+    b.add_argument("hi", type=float)
+    b.add_argument("dirs", nargs="+", metavar="DIR")
+    b.set_defaults(run=cost)
+    args = ap.parse_args()
+    for d in args.dirs:
+        if not os.path.isdir(d):
+            ap.error(f"{d}: not a folder (write one with fovea eval-recognition --dump)")
+    args.run(args)
+
+
+if __name__ == "__main__":
+    main()
