@@ -20,19 +20,12 @@ import argparse
 import glob
 import json
 import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from recognition_stages import feature as value, inside, packets  # noqa: E402  (the same dump rules)
 
 FEATURES = ("size", "realsize", "eccentricity", "fill", "notch", "solidity", "side_cover", "aspect")
-
-
-def value(obj, feature):
-    if feature == "aspect":
-        return obj["bbox"][3] / obj["bbox"][2]
-    return obj.get(feature)
-
-
-def inside(truth, point, margin=12):
-    x, y, w, h = truth["box"]
-    return x - margin <= point[0] <= x + w + margin and y - margin <= point[1] <= y + h + margin
 
 
 def runs(dirs):
@@ -45,12 +38,7 @@ def runs(dirs):
                 for line in f:
                     frame = json.loads(line)
                     truth[frame["seq"]] = [t for t in frame["objects"] if t["visible"] >= 4]
-            named = []
-            with open(stem + ".objects.jsonl") as f:
-                for line in f:
-                    p = json.loads(line)
-                    if p.get("port") == "objects":
-                        named.extend((p["seq"], o) for o in p["value"])
+            named = [(seq, o) for seq, objs in sorted(packets(stem + ".objects.jsonl").items()) for o in objs]
             yield os.path.basename(stem), truth, named
 
 

@@ -263,6 +263,7 @@ void mask_blobs(const Masks& masks, size_t index, const BlobLimits& limits, Scra
   if (m.mask.empty()) return;
   run_components(m.mask, limits.connectivity, scratch.components, &scratch.runs);
   group_runs(scratch);
+  const auto other = [&](int x, int y) { return other_mask_at(masks, index, x, y); };
   std::vector<std::pair<Blob, size_t>> kept;  // blob (size and box), component
   for (size_t ci = 0; ci < scratch.components.size(); ++ci) {
     const RunComponent& c = scratch.components[ci];
@@ -274,7 +275,6 @@ void mask_blobs(const Masks& masks, size_t index, const BlobLimits& limits, Scra
       continue;  // cut by the image border: not the object's shape
     if (limits.foot_rows > 0 || limits.side_cols > 0) {
       const auto runs = runs_of(scratch, ci);
-      const auto other = [&](int x, int y) { return other_mask_at(masks, index, x, y); };
       if (limits.foot_rows > 0 && foot_hidden(lowest_pixels(runs, box), box[0], limits.foot_rows, other))
         continue;  // behind something of another colour: its foot is hidden
       if (limits.side_cols > 0 && side_hidden(runs, {0, 0}, box, limits.side_cols, other))
@@ -295,10 +295,7 @@ void mask_blobs(const Masks& masks, size_t index, const BlobLimits& limits, Scra
   for (const auto& [coarse, ci] : kept) {
     const auto runs = runs_of(scratch, ci);
     Found f{blob_of(scratch.components[ci], runs, {0, 0}, m.name), index, {}};
-    if (limits.cover_cols > 0) {
-      const auto other = [&](int x, int y) { return other_mask_at(masks, index, x, y); };
-      f.blob.side_cover = side_cover(runs, {0, 0}, f.blob.bbox, limits.cover_cols, other);
-    }
+    if (limits.cover_cols > 0) f.blob.side_cover = side_cover(runs, {0, 0}, f.blob.bbox, limits.cover_cols, other);
     if (to_cut(f.blob, limits)) {
       cv::Point origin;
       const cv::Mat region = region_mask(runs, f.blob.bbox, origin);
