@@ -46,16 +46,21 @@ std::vector<int> lowest_pixels(const std::vector<const ComponentRun*>& runs, con
 
 // Whether something else hides the blob's foot: in how many of its columns `covered(x, y)` holds
 // for a pixel within `rows` rows under the blob's lowest pixel of that column (`bottom`, from x0
-// on). Something stands in front of the foot when that holds for a third of the blob's width, and
-// the blob's bottom there is not its own: an object behind another ends where the nearer one's
-// top outline begins, which is straight (a block's edge) or bulges up into it (the rim of a ball,
-// a cylinder, a trashcan), while a whole object that only stands on the nearer one's top in the
-// image shows its own foot, which bulges down (the near half of a base ellipse, a ball's
-// underside, a block's lower corner). So the contact is taken for the object's own foot when the
-// bottom over the longest smooth stretch of touched columns lies on average more than kOwnFoot
-// pixels below the chord between the stretch's ends (`own_foot_test`; a part cut from a blob
-// skips it on the rest of its blob: that bottom is the straight cut, which says nothing).
+// on). Something stands in front of the foot when that holds for a third of the blob's width, the
+// foot does not show beside the contact, and the blob's bottom there is not its own (the last two
+// are `own_foot_test`). The foot shows when an eighth of the columns, untouched, come down to
+// near the blob's lowest row (not a few: the wedge between a farther object's side and a nearer
+// lid's slanted edge also ends low): a nearer object's corner under one side of the foot, or poking up under its
+// middle, hides a corner of a whole object, whose lowest row (which realsize reads) is its own. Whether the bottom is
+// its own: an object behind another ends where the nearer one's top outline begins, which is straight (a block's edge)
+// or bulges up into it (the rim of a ball, a cylinder, a trashcan), while a whole object that only stands on the nearer
+// one's top in the image shows its own foot, which bulges down (the near half of a base ellipse, a ball's underside, a
+// block's lower corner). So the contact is taken for the object's own foot when the bottom over the longest smooth
+// stretch of touched columns lies on average more than kOwnFoot pixels below the chord between the stretch's ends
+// (`own_foot_test`; a part cut from a blob skips it on the rest of its blob: that bottom is the straight cut, which
+// says nothing).
 constexpr int kFootCover = 3;
+constexpr size_t kFootShows = 2;
 constexpr double kOwnFoot = 1.0;
 template <class Covered>
 bool foot_hidden(const std::vector<int>& bottom, int x0, int rows, Covered covered, bool own_foot_test = true) {
@@ -69,6 +74,19 @@ bool foot_hidden(const std::vector<int>& bottom, int x0, int rows, Covered cover
   }
   if (touched.empty() || kFootCover * touched.size() < bottom.size()) return false;
   if (!own_foot_test) return true;
+  // The foot shows beside the contact: w/8 untouched columns whose bottom comes down to within
+  // w/8 rows of the blob's lowest one (an own foot's ellipse is about w/4 deep at 30° down).
+  const int lowest = *std::max_element(bottom.begin(), bottom.end());
+  const int near = std::max(2, static_cast<int>(bottom.size()) / 8);
+  size_t shows = 0;
+  for (size_t c = 0, t = 0; c < bottom.size(); ++c) {
+    if (t < touched.size() && touched[t] == c) {
+      ++t;
+      continue;
+    }
+    shows += bottom[c] >= lowest - near;
+  }
+  if (shows >= std::max<size_t>(kFootShows, bottom.size() / 8)) return false;
   // The shape is read on the longest smooth stretch of touched columns (neighbours, bottoms at
   // most 2 rows apart): a steep side that touches another object beside it is no foot line.
   size_t a = 0, b = 0;
@@ -343,8 +361,8 @@ NodeSpec BlobExtract::spec() {
       .integer("max_size", 0, 0, {}, "largest blob kept (pixels); 0 = no limit", true)
       .integer("max_blobs", 0, 0, {}, "keep the largest N blobs over all masks; 0 = all", true)
       .integer("foot_rows", 0, 0, {},
-               "drop blobs with another mask's pixels in this many rows under a third of their columns (a hidden "
-               "foot); 0 = off",
+               "drop blobs with another mask's pixels in this many rows under a third of their columns and their "
+               "foot showing nowhere beside them (a hidden foot); 0 = off",
                true)
       .integer(
           "edge_margin", 0, 0, {},

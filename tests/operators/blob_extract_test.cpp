@@ -163,13 +163,38 @@ TEST(BlobExtract, FootRowsDropBlobsStandingBehindAnotherColour) {
   for (const auto& x : b) EXPECT_NE(x.bbox, (std::array<int, 4>{100, 40, 40, 30})) << "the hidden one is dropped";
   EXPECT_EQ(extract(masks, {{"foot_rows", 2}}).size(), 4u);  // the gap of 2 rows is not reached
   // Another colour touching less than a third of the width (a bottle's neck under a block's
-  // corner) does not hide the foot; a third does.
+  // corner) does not hide the foot; a third does, when the foot shows nowhere beside it: a
+  // trashcan narrowing down, behind a lid that runs under its whole bottom row.
   cv::Mat red = blank(), green = blank();
-  red(cv::Rect(100, 40, 40, 30)).setTo(255);
-  green(cv::Rect(100, 70, 13, 5)).setTo(255);
+  for (int y = 40; y < 70; ++y) red.row(y).colRange(100 + (y - 40) / 3, 140 - (y - 40) / 3).setTo(255);
+  green(cv::Rect(114, 70, 12, 5)).setTo(255);  // under 12 of the 40 columns
   EXPECT_EQ(extract({{"red", red}, {"green", green}}, {{"foot_rows", 4}, {"min_size", 1}}).size(), 2u);
-  green(cv::Rect(100, 70, 14, 5)).setTo(255);
+  green(cv::Rect(95, 60, 50, 15)).setTo(255);  // from row 60 on: under the flat bottom and the sides above it
+  green.setTo(0, red);
   EXPECT_EQ(extract({{"red", red}, {"green", green}}, {{"foot_rows", 4}, {"min_size", 1}}).size(), 1u);
+}
+
+TEST(BlobExtract, FootRowsKeepAWholeObjectWhoseFootShowsBesideTheContact) {
+  // A yellow box (columns 100..139, rows 40..79) with a nearer blue block's corner under its
+  // left half (columns 90..119 from row 81): the right half comes down to the floor, so the
+  // lowest row is the object's own foot and only a corner of it is hidden; kept.
+  cv::Mat yellow = blank(), blue = blank();
+  yellow(cv::Rect(100, 40, 40, 40)).setTo(255);
+  blue(cv::Rect(90, 81, 30, 40)).setTo(255);
+  const auto yellows = [&] {
+    int n = 0;
+    for (const auto& b : extract({{"yellow", yellow}, {"blue", blue}}, {{"foot_rows", 4}})) n += b.color == "yellow";
+    return n;
+  };
+  EXPECT_EQ(yellows(), 1);
+  // A corner poking up under the middle of the foot: both sides still come down; kept.
+  blue = blank();
+  blue(cv::Rect(108, 81, 24, 40)).setTo(255);
+  EXPECT_EQ(yellows(), 1);
+  // Under all but one column at the right side: the foot shows in too few columns; dropped.
+  blue = blank();
+  blue(cv::Rect(90, 81, 49, 40)).setTo(255);
+  EXPECT_EQ(yellows(), 0);
 }
 
 TEST(BlobExtract, FootRowsLookUnderEachColumnsLowestPixel) {
