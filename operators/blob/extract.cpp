@@ -48,17 +48,22 @@ std::vector<int> lowest_pixels(const std::vector<const ComponentRun*>& runs, con
 // for a pixel within `rows` rows under the blob's lowest pixel of that column (`bottom`, from x0
 // on). Something stands in front of the foot when that holds for a third of the blob's width, the
 // foot does not show beside the contact, and the blob's bottom there is not its own (the last two
-// are `own_foot_test`). The foot shows when an eighth of the columns, untouched, come down to
-// near the blob's lowest row (not a few: the wedge between a farther object's side and a nearer
-// lid's slanted edge also ends low): a nearer object's corner under one side of the foot, or poking up under its
-// middle, hides a corner of a whole object, whose lowest row (which realsize reads) is its own. Whether the bottom is
-// its own: an object behind another ends where the nearer one's top outline begins, which is straight (a block's edge)
-// or bulges up into it (the rim of a ball, a cylinder, a trashcan), while a whole object that only stands on the nearer
-// one's top in the image shows its own foot, which bulges down (the near half of a base ellipse, a ball's underside, a
-// block's lower corner). So the contact is taken for the object's own foot when the bottom over the longest smooth
-// stretch of touched columns lies on average more than kOwnFoot pixels below the chord between the stretch's ends
-// (`own_foot_test`; a part cut from a blob skips it on the rest of its blob: that bottom is the straight cut, which
-// says nothing).
+// are `own_foot_test`; a part cut from a blob skips them on the rest of its blob: that bottom is
+// the straight cut, which says nothing).
+//
+// The foot shows when an eighth of the columns, untouched, come down to near the blob's lowest
+// row: a nearer object's corner under one side of the foot, or poking up under its middle, hides
+// only a corner of a whole object, whose lowest row (which realsize reads) is its own. An eighth,
+// not a few: the wedge between a farther object's side and a nearer lid's slanted edge ends low
+// in three or four columns.
+//
+// Whether the bottom is its own: an object behind another ends where the nearer one's top
+// outline begins, which is straight (a block's edge) or bulges up into it (the rim of a ball, a
+// cylinder, a trashcan), while a whole object that only stands on the nearer one's top in the
+// image shows its own foot, which bulges down (the near half of a base ellipse, a ball's
+// underside, a block's lower corner). So the contact is taken for the object's own foot when the
+// bottom over the longest smooth stretch of touched columns lies on average more than kOwnFoot
+// pixels below the chord between the stretch's ends.
 constexpr int kFootCover = 3;
 constexpr size_t kFootShows = 2;
 constexpr double kOwnFoot = 1.0;
