@@ -15,6 +15,13 @@ in view has the classified centroid inside its box + 12 px (as eval-recognition 
                              frames, and the objects no longer named in any frame of their run.
                              Only removal is seen: a blob that then fits another model, or a cut
                              part the classifier then reads, needs a run with the changed base.
+  loosen TYPE FEATURE LO HI DIR... [--tilt -0.52]
+                             what widening a bound of TYPE to take FEATURE in [LO, HI) admits: the
+                             blobs of TYPE's colours that fail TYPE by that feature alone, with it
+                             in [LO, HI): right and false frames, the objects then named that no
+                             classification named, and the false frames per run. Needs the blobs
+                             (dumps of graphs/behaviours/recognize_trace.json). An estimate too: a
+                             whole blob then named keeps the classifier from reading its cut parts.
 """
 import argparse
 import glob
@@ -23,7 +30,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from recognition_stages import feature as value, inside, packets  # noqa: E402  (the same dump rules)
+from recognition_stages import failures, feature as value, inside, packets  # noqa: E402  (the same dump rules)
 
 FEATURES = ("size", "realsize", "eccentricity", "fill", "notch", "solidity", "side_cover", "aspect")
 
@@ -94,6 +101,37 @@ def cost(args):
           f"right frames removed {right_removed}, objects lost {len(lost)}" + (": " + " ".join(lost) if lost else ""))
 
 
+def loosen(args):
+    model = json.load(open(args.models))["types"][args.type]
+    right = false = 0
+    gained, false_runs = [], {}
+    for name, truth, named in runs(args.dirs):
+        stem = next(os.path.join(d, name) for d in args.dirs if os.path.exists(os.path.join(d, name + ".truth.jsonl")))
+        blobs = packets(stem + ".blobs.jsonl")
+        if not blobs:
+            sys.exit(f"{stem}.blobs.jsonl: no blobs (dump graphs/behaviours/recognize_trace.json)")
+        before = {i for seq, o in named for i in matches(o, truth.get(seq, []))}
+        after = set()
+        for seq, bs in sorted(blobs.items()):
+            for b in bs:
+                f = failures(b, model, args.tilt)
+                v = value(b, args.feature)
+                if f not in ([args.feature + "<"], [args.feature + ">"]) or v is None or not args.lo <= v < args.hi:
+                    continue
+                hits = matches(dict(b, type=args.type), truth.get(seq, []))
+                if hits:
+                    right += 1
+                    after.update(hits)
+                else:
+                    false += 1
+                    false_runs[name] = false_runs.get(name, 0) + 1
+        gained.extend(f"{name}#{i}" for i in sorted(after - before))
+    print(f"{args.type} {args.feature} in [{args.lo}, {args.hi}) admits: right frames {right}, false frames {false}, "
+          f"objects gained {len(gained)}" + (": " + " ".join(gained) if gained else ""))
+    for name, n in sorted(false_runs.items()):
+        print(f"  false: {name} {n} frames")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="command", required=True)
@@ -108,6 +146,16 @@ def main():
     b.add_argument("hi", type=float)
     b.add_argument("dirs", nargs="+", metavar="DIR")
     b.set_defaults(run=cost)
+    c = sub.add_parser("loosen", help="what a wider bound admits (needs the trace graph's blobs)")
+    c.add_argument("type")
+    c.add_argument("feature", choices=FEATURES)
+    c.add_argument("lo", type=float)
+    c.add_argument("hi", type=float)
+    c.add_argument("dirs", nargs="+", metavar="DIR")
+    c.add_argument("--tilt", type=float, default=-0.52, help="the benchmark's tilt (rad)")
+    c.add_argument("--models", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "graphs",
+                                                    "models", "objects.json"))
+    c.set_defaults(run=loosen)
     args = ap.parse_args()
     for d in args.dirs:
         if not os.path.isdir(d):
