@@ -139,23 +139,21 @@ def main():
     a.add_argument("type")
     a.add_argument("dirs", nargs="+", metavar="DIR")
     a.set_defaults(run=quantiles)
-    b = sub.add_parser("cost", help="what a tighter bound removes")
-    b.add_argument("type")
-    b.add_argument("feature", choices=FEATURES)
-    b.add_argument("lo", type=float)
-    b.add_argument("hi", type=float)
-    b.add_argument("dirs", nargs="+", metavar="DIR")
-    b.set_defaults(run=cost)
-    c = sub.add_parser("loosen", help="what a wider bound admits (needs the trace graph's blobs)")
-    c.add_argument("type")
-    c.add_argument("feature", choices=FEATURES)
-    c.add_argument("lo", type=float)
-    c.add_argument("hi", type=float)
-    c.add_argument("dirs", nargs="+", metavar="DIR")
+    def bound_parser(name, help_, run):  # TYPE FEATURE LO HI DIR...
+        p = sub.add_parser(name, help=help_)
+        p.add_argument("type")
+        p.add_argument("feature", choices=FEATURES)
+        p.add_argument("lo", type=float)
+        p.add_argument("hi", type=float)
+        p.add_argument("dirs", nargs="+", metavar="DIR")
+        p.set_defaults(run=run)
+        return p
+
+    bound_parser("cost", "what a tighter bound removes", cost)
+    c = bound_parser("loosen", "what a wider bound admits (needs the trace graph's blobs)", loosen)
     c.add_argument("--tilt", type=float, default=-0.52, help="the benchmark's tilt (rad)")
     c.add_argument("--models", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "graphs",
                                                     "models", "objects.json"))
-    c.set_defaults(run=loosen)
     args = ap.parse_args()
     for d in args.dirs:
         if not os.path.isdir(d):
