@@ -36,7 +36,7 @@ FEATURES = ("size", "realsize", "eccentricity", "fill", "notch", "solidity", "si
 
 
 def runs(dirs):
-    """Per run: (name, {seq: truth objects in view}, [(seq, classified object)])."""
+    """Per run: (its dump's path without the suffix, {seq: truth objects in view}, [(seq, classified object)])."""
     for d in dirs:
         for tf in sorted(glob.glob(os.path.join(d, "*.truth.jsonl"))):
             stem = tf[: -len(".truth.jsonl")]
@@ -46,7 +46,7 @@ def runs(dirs):
                     frame = json.loads(line)
                     truth[frame["seq"]] = [t for t in frame["objects"] if t["visible"] >= 4]
             named = [(seq, o) for seq, objs in sorted(packets(stem + ".objects.jsonl").items()) for o in objs]
-            yield os.path.basename(stem), truth, named
+            yield stem, truth, named
 
 
 def matches(obj, seen):
@@ -82,7 +82,7 @@ def quantiles(args):
 def cost(args):
     false_removed = right_removed = 0
     lost = []
-    for name, truth, named in runs(args.dirs):
+    for stem, truth, named in runs(args.dirs):
         before, after = set(), set()
         for seq, o in named:
             v = value(o, args.feature) if o["type"] == args.type else None
@@ -96,7 +96,7 @@ def cost(args):
                     right_removed += 1
             elif not keep:
                 false_removed += 1
-        lost.extend(f"{name}#{i}" for i in sorted(before - after))
+        lost.extend(f"{os.path.basename(stem)}#{i}" for i in sorted(before - after))
     print(f"{args.type} {args.feature} in [{args.lo}, {args.hi}]: false frames removed {false_removed}, "
           f"right frames removed {right_removed}, objects lost {len(lost)}" + (": " + " ".join(lost) if lost else ""))
 
@@ -105,8 +105,8 @@ def loosen(args):
     model = json.load(open(args.models))["types"][args.type]
     right = false = 0
     gained, false_runs = [], {}
-    for name, truth, named in runs(args.dirs):
-        stem = next(os.path.join(d, name) for d in args.dirs if os.path.exists(os.path.join(d, name + ".truth.jsonl")))
+    for stem, truth, named in runs(args.dirs):
+        name = os.path.basename(stem)
         blobs = packets(stem + ".blobs.jsonl")
         if not blobs:
             sys.exit(f"{stem}.blobs.jsonl: no blobs (dump graphs/behaviours/recognize_trace.json)")
