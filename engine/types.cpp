@@ -24,6 +24,7 @@ json to_json(const Blob& b) {
   if (b.notch) j["notch"] = *b.notch;
   if (b.side_cover) j["side_cover"] = *b.side_cover;
   if (b.part_of) j["part_of"] = *b.part_of;
+  if (b.rejoins) j["rejoins"] = *b.rejoins;
   return j;
 }
 

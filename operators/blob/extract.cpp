@@ -233,51 +233,122 @@ bool to_cut(const Blob& b, const BlobLimits& limits) {
   return *b.solidity < limits.split_below || (limits.split_notch > 0 && *b.notch >= limits.split_notch);
 }
 
+// A part cut from a blob: its features and its pixels (a mask of the region's size).
+struct Piece {
+  Blob blob;
+  cv::Mat mask;
+};
+
+// What cutting a blob gave: its parts, and its caps, the pieces dropped because their foot stands
+// on the rest of the blob (a bottle's neck cut at its shoulders, or the top of a farther object
+// over a nearer one).
+struct Cut {
+  std::vector<Piece> parts;
+  std::vector<cv::Mat> caps;
+};
+
+// The largest component of `side` (a mask of the region's size, the region's top-left pixel at
+// `origin` in the frame) as a part of the blob `whole`; nullopt when it is too small or its foot
+// is hidden. A part whose foot stands on another mask, or on the rest of the blob, is behind it:
+// like a blob with a hidden foot it is dropped, the latter into `caps` (when given).
+std::optional<Piece> side_part(const cv::Mat& side, const cv::Mat& whole, cv::Point origin, const Masks& masks,
+                               size_t index, const BlobLimits& limits, std::vector<cv::Mat>* caps) {
+  std::vector<RunComponent> comps;
+  std::vector<ComponentRun> runs;
+  run_components(side, limits.connectivity, comps, &runs);
+  if (comps.empty()) return std::nullopt;
+  const auto largest = static_cast<int>(
+      std::max_element(comps.begin(), comps.end(), [](const auto& a, const auto& b) { return a.n < b.n; }) -
+      comps.begin());
+  if (comps[static_cast<size_t>(largest)].n < limits.min_size) return std::nullopt;
+  std::vector<const ComponentRun*> own;
+  for (const auto& r : runs)
+    if (r.component == largest) own.push_back(&r);
+  Piece p{blob_of(comps[static_cast<size_t>(largest)], own, origin, masks[index].name),
+          paint_runs(own, side.size(), {0, 0})};
+  Blob& b = p.blob;
+  std::vector<int> bottom = lowest_pixels(own, {b.bbox[0] - origin.x, b.bbox[1], b.bbox[2], b.bbox[3]});
+  for (int& y : bottom)
+    if (y >= 0) y += origin.y;
+  const auto rest = [&](int x, int y) {
+    const int cx = x - origin.x, cy = y - origin.y;
+    return cx >= 0 && cy >= 0 && cx < whole.cols && cy < whole.rows && whole.at<uchar>(cy, cx) != 0 &&
+           p.mask.at<uchar>(cy, cx) == 0;
+  };
+  const auto other = [&](int x, int y) { return other_mask_at(masks, index, x, y); };
+  const auto covered = [&](int x, int y) { return rest(x, y) || other(x, y); };
+  if (limits.foot_rows > 0) {
+    // On the rest of its blob a part stands behind it whatever the shape: that bottom is the cut.
+    if (foot_hidden(bottom, b.bbox[0], limits.foot_rows, rest, false)) {
+      if (caps) caps->push_back(std::move(p.mask));
+      return std::nullopt;
+    }
+    if (foot_hidden(bottom, b.bbox[0], limits.foot_rows, covered)) return std::nullopt;
+  }
+  if (limits.side_cols > 0 && side_hidden(own, origin, b.bbox, limits.side_cols, other)) return std::nullopt;
+  if (limits.cover_cols > 0) b.side_cover = side_cover(own, origin, b.bbox, limits.cover_cols, other);
+  return p;
+}
+
 // Cuts `region` (one blob's pixels, or a part of them; a mask whose top-left pixel is `origin`)
-// at its notches and adds the parts that pass the filters to `parts`, cutting those that are
-// still not solid once more; false when it has no notches to cut at. A part whose foot stands on another mask, or on
-// the rest of the blob, is behind it: like a blob with a hidden foot it is dropped.
+// at its notches and adds the parts that pass the filters to `cut`, cutting those that are
+// still not solid once more; false when it has no notches to cut at.
 constexpr int kCutLevels = 3;
 bool cut_parts(const cv::Mat& region, const cv::Mat& whole, cv::Point origin, int level, const Masks& masks,
-               size_t index, const BlobLimits& limits, Blobs& parts) {
-  const auto cut = cut_at_notches(region, limits.split_depth);
-  if (!cut) return false;
-  for (const cv::Mat& side : *cut) {
-    std::vector<RunComponent> comps;
-    std::vector<ComponentRun> runs;
-    run_components(side, limits.connectivity, comps, &runs);
-    if (comps.empty()) continue;
-    const auto largest = static_cast<int>(
-        std::max_element(comps.begin(), comps.end(), [](const auto& a, const auto& b) { return a.n < b.n; }) -
-        comps.begin());
-    if (comps[static_cast<size_t>(largest)].n < limits.min_size) continue;
-    std::vector<const ComponentRun*> own;
-    for (const auto& r : runs)
-      if (r.component == largest) own.push_back(&r);
-    Blob b = blob_of(comps[static_cast<size_t>(largest)], own, origin, masks[index].name);
-    const cv::Mat piece = paint_runs(own, region.size(), {0, 0});
-    std::vector<int> bottom = lowest_pixels(own, {b.bbox[0] - origin.x, b.bbox[1], b.bbox[2], b.bbox[3]});
-    for (int& y : bottom)
-      if (y >= 0) y += origin.y;
-    const auto rest = [&](int x, int y) {
-      const int cx = x - origin.x, cy = y - origin.y;
-      return cx >= 0 && cy >= 0 && cx < whole.cols && cy < whole.rows && whole.at<uchar>(cy, cx) != 0 &&
-             piece.at<uchar>(cy, cx) == 0;
-    };
-    const auto other = [&](int x, int y) { return other_mask_at(masks, index, x, y); };
-    const auto covered = [&](int x, int y) { return rest(x, y) || other(x, y); };
-    // On the rest of its blob a part stands behind it whatever the shape: that bottom is the cut.
-    if (limits.foot_rows > 0 && (foot_hidden(bottom, b.bbox[0], limits.foot_rows, rest, false) ||
-                                 foot_hidden(bottom, b.bbox[0], limits.foot_rows, covered)))
-      continue;
-    if (limits.side_cols > 0 && side_hidden(own, origin, b.bbox, limits.side_cols, other)) continue;
-    if (limits.cover_cols > 0) b.side_cover = side_cover(own, origin, b.bbox, limits.cover_cols, other);
+               size_t index, const BlobLimits& limits, Cut& cut) {
+  const auto sides = cut_at_notches(region, limits.split_depth);
+  if (!sides) return false;
+  for (const cv::Mat& side : *sides) {
+    std::optional<Piece> p = side_part(side, whole, origin, masks, index, limits, &cut.caps);
+    if (!p) continue;
     // A part that is cut again gives way to its own parts: one reading of each piece of the blob.
-    const bool again = level + 1 < kCutLevels && to_cut(b, limits);
-    if (!again || !cut_parts(piece, whole, origin, level + 1, masks, index, limits, parts))
-      parts.push_back(std::move(b));
+    const bool again = level + 1 < kCutLevels && to_cut(p->blob, limits);
+    if (!again || !cut_parts(p->mask, whole, origin, level + 1, masks, index, limits, cut))
+      cut.parts.push_back(std::move(*p));
   }
   return true;
+}
+
+// Each cap put back on the parts it stands on, as one more part: the neck of a bottle that stood
+// beside a ball of its colour is cut off first (the shoulders are the deepest notches closest
+// together), the bottle from the ball after, and the bottle part has no neck. A cap on a nearer
+// object gives a part of no object's shape, which the classifier does not name.
+void rejoin_caps(Cut& cut, const cv::Mat& whole, cv::Point origin, const Masks& masks, size_t index,
+                 const BlobLimits& limits) {
+  const size_t leaves = cut.parts.size();
+  const int area = cv::countNonZero(whole);
+  for (const cv::Mat& cap : cut.caps)
+    for (size_t i = 0; i < leaves; ++i) {
+      const cv::Mat& piece = cut.parts[i].mask;
+      const int h = piece.rows;
+      if (cv::countNonZero(cap.rowRange(0, h - 1) & piece.rowRange(1, h)) == 0) continue;  // not on it
+      const cv::Mat joined = piece | cap;
+      if (cv::countNonZero(joined) == area) continue;  // the blob itself, read already
+      if (std::optional<Piece> p = side_part(joined, whole, origin, masks, index, limits, nullptr)) {
+        p->blob.rejoins = static_cast<int>(i);  // an index into cut.parts until the parts are sorted
+        cut.parts.push_back(std::move(*p));
+      }
+    }
+}
+
+// The parts in the output's order (largest first), `rejoins` counted among them.
+Blobs sorted_parts(Cut& cut) {
+  std::vector<size_t> order(cut.parts.size());
+  for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    const Blob &p = cut.parts[a].blob, &q = cut.parts[b].blob;
+    return std::tuple(coarse_key(p), p.centroid[1], p.centroid[0]) <
+           std::tuple(coarse_key(q), q.centroid[1], q.centroid[0]);
+  });
+  std::vector<int> rank(order.size());
+  for (size_t k = 0; k < order.size(); ++k) rank[order[k]] = static_cast<int>(k);
+  Blobs out;
+  for (size_t k : order) {
+    Blob& part = cut.parts[k].blob;
+    if (part.rejoins) part.rejoins = rank[static_cast<size_t>(*part.rejoins)];
+    out.push_back(std::move(part));
+  }
+  return out;
 }
 
 // The blobs of one mask that pass the filters (at most `max_blobs` plus ties), with their shapes.
@@ -322,11 +393,10 @@ void mask_blobs(const Masks& masks, size_t index, const BlobLimits& limits, Scra
     if (to_cut(f.blob, limits)) {
       cv::Point origin;
       const cv::Mat region = region_mask(runs, f.blob.bbox, origin);
-      cut_parts(region, region, origin, 0, masks, index, limits, f.parts);
-      std::sort(f.parts.begin(), f.parts.end(), [](const Blob& a, const Blob& b) {
-        return std::tuple(coarse_key(a), a.centroid[1], a.centroid[0]) <
-               std::tuple(coarse_key(b), b.centroid[1], b.centroid[0]);
-      });
+      Cut cut;
+      cut_parts(region, region, origin, 0, masks, index, limits, cut);
+      rejoin_caps(cut, region, origin, masks, index, limits);
+      f.parts = sorted_parts(cut);
     }
     out.push_back(std::move(f));
   }
@@ -348,11 +418,14 @@ Blobs extract_blobs(const Masks& masks, const BlobLimits& limits) {
   Blobs sorted;
   sorted.reserve(found.size());
   for (auto& f : found) sorted.push_back(std::move(f.blob));
-  for (size_t i = 0; i < found.size(); ++i)  // the parts after every whole blob, naming theirs
+  for (size_t i = 0; i < found.size(); ++i) {  // the parts after every whole blob, naming theirs
+    const auto first = static_cast<int>(sorted.size());
     for (auto& part : found[i].parts) {
       part.part_of = static_cast<int>(i);
+      if (part.rejoins) *part.rejoins += first;
       sorted.push_back(std::move(part));
     }
+  }
   return sorted;
 }
 

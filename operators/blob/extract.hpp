@@ -35,7 +35,11 @@
 //                        what the nearer hides). Parts go through min_size and the foot rule, the
 //                        rest of their blob counting as another mask (the farther part's foot is
 //                        behind the nearer one); a part still below the solidity is cut again and
-//                        gives way to its parts (at most three levels).
+//                        gives way to its parts (at most three levels). A part dropped because its
+//                        foot stands on the rest of the blob (a cap: a bottle's neck cut off at its
+//                        shoulders) is put back on each part it stands on, as one more part with
+//                        `rejoins` = that part's index (the bottle whole, when a ball of its colour
+//                        beside it made the blob).
 //                        The classifier names a part only when it names nothing of its blob
 //           split_notch  (number ≥ 0, default 0 = off, dynamic)  a blob whose notch (below) is at
 //                        least this is cut as well: two objects of one colour that overlap little

@@ -95,20 +95,26 @@ void ClassifyObjects::process(Context& ctx) {
   if (robot_) view = camera_view(*robot_, pose);
 
   // Whole blobs first; a part (blob.extract's split) only when nothing of its blob was named:
-  // the parts are a second reading of a blob that fits no model, not more objects beside it.
+  // the parts are a second reading of a blob that fits no model, not more objects beside it. A
+  // part with its caps put back (`rejoins`) and that part are two readings of one piece: the
+  // first named (the larger, which comes first) is the only one.
   Objects out;
   std::vector<char> named(blobs->size(), 0);
-  const auto whole_of = [&](const Blob& b) { return static_cast<size_t>(*b.part_of); };
+  const auto index_in = [&](const std::optional<int>& k) {
+    return k && *k >= 0 && static_cast<size_t>(*k) < blobs->size();
+  };
   for (bool parts : {false, true})
     for (size_t i = 0; i < blobs->size(); ++i) {
       const Blob& b = (*blobs)[i];
-      const bool part = b.part_of && *b.part_of >= 0 && whole_of(b) < blobs->size();
-      if (part != parts || (part && named[whole_of(b)] == 1)) continue;
+      const bool part = index_in(b.part_of);
+      const size_t piece = index_in(b.rejoins) ? static_cast<size_t>(*b.rejoins) : i;
+      if (part != parts || (part && (named[static_cast<size_t>(*b.part_of)] || named[piece]))) continue;
       std::optional<std::string> type = classify(b, tilt);
       if (!type) continue;
-      if (!part) named[i] = 1;
+      named[part ? piece : i] = 1;
       Object o{b, *type};
-      o.part_of.reset();  // an index into the blobs, not the objects
+      o.part_of.reset();  // indices into the blobs, not the objects
+      o.rejoins.reset();
       if (view) locate_object(o, *view, pose);
       ctx.emit("object.found", to_json(o));
       out.push_back(std::move(o));

@@ -19,7 +19,8 @@
 // interpolated at the tilt; a blob that fits two models of the base is dropped as ambiguous,
 // unless the object list asks for a single type (then only that model is tried). A blob with
 // `part_of` (cut from a blob by blob.extract's split_solidity) is tried only when the blob it was
-// cut from was not named.
+// cut from was not named, and a part with `rejoins` (that part with its caps put back) and the
+// part it rejoins are one piece: only the first of the two named is an object.
 
 #include <optional>
 

@@ -331,6 +331,37 @@ TEST(BlobExtract, SplitCutsTwoOverlappingObjectsOfOneColourAtTheirNotches) {
   EXPECT_EQ(b[1].bbox, (std::array<int, 4>{60, 50, 60, 80}));
 }
 
+TEST(BlobExtract, SplitPutsABottlesNeckBackOnItsBody) {
+  // A bottle (neck 8 × 16 px over a body 21 × 54) beside a ball of its colour that overlaps the
+  // body's side from row 81 to 99. The deepest notches closest together are the shoulders: the
+  // first cut takes the neck off (a cap, its foot on the rest of the blob), the second parts the
+  // body from the ball. The neck put back on the body gives the bottle whole.
+  cv::Mat m = blank();
+  m(cv::Rect(103, 60, 8, 16)).setTo(255);
+  m(cv::Rect(96, 76, 21, 54)).setTo(255);
+  cv::circle(m, {136, 84}, 22, cv::Scalar(255), cv::FILLED);
+  const Blobs b = extract({{"green", m}}, {{"split_solidity", 0.92}, {"foot_rows", 4}});
+  ASSERT_EQ(b.size(), 4u);
+  EXPECT_FALSE(b[0].part_of);
+  const auto top_at = [&](int y) {
+    return std::find_if(b.begin() + 1, b.end(), [&](const Blob& x) { return x.bbox[0] == 96 && x.bbox[1] == y; });
+  };
+  const auto bottle = top_at(60), body = top_at(75);
+  ASSERT_NE(bottle, b.end()) << "the bottle with its neck";
+  ASSERT_NE(body, b.end()) << "the body alone stays a part: what stands on it may be another object";
+  EXPECT_EQ(bottle->part_of, 0);
+  EXPECT_EQ(bottle->rejoins, body - b.begin()) << "the body's second reading, for the classifier";
+  EXPECT_FALSE(body->rejoins);
+  EXPECT_EQ(bottle->bbox[3], 70);
+  EXPECT_NEAR(bottle->size, body->size + 8 * 15, 8) << "the body and the neck above its top row";
+  const auto ball = std::find_if(b.begin() + 1, b.end(), [](const Blob& x) { return x.bbox[0] > 110; });
+  ASSERT_NE(ball, b.end());
+  EXPECT_NEAR(ball->eccentricity, 1.0, 0.1);
+  // Without the foot rule nothing is dropped as a cap: the neck is a part of its own.
+  const Blobs free = extract({{"green", m}}, {{"split_solidity", 0.92}});
+  EXPECT_TRUE(std::none_of(free.begin(), free.end(), [](const Blob& x) { return x.part_of && x.bbox[3] == 70; }));
+}
+
 TEST(BlobExtract, SplitLeavesSolidBlobsAndIsOffByDefault) {
   cv::Mat m = two_objects_of_one_colour();
   cv::circle(m, {220, 120}, 30, cv::Scalar(255), cv::FILLED);

@@ -103,6 +103,26 @@ TEST_F(ClassifyObjectsTest, APartIsReadOnlyWhenNothingOfItsBlobIsNamed) {
   EXPECT_EQ(classify(h, {part_of_other}, -0.4), Names{"ball/blue"});
 }
 
+TEST_F(ClassifyObjectsTest, APartAndItsRejoinedReadingAreOneObject) {
+  // blob.extract puts caps back on a part as one more part (`rejoins` = the part's index): two
+  // readings of one piece, of which the first named is the only object.
+  NodeHarness h = classifier(json::parse(R"([{"type": "notype", "color": "nocolor"}])"));
+  Blob no_model = make_blob("red", 5000, 3.0), with_cap = make_blob("red", 600), piece = make_blob("red", 500),
+       other = make_blob("red", 400);
+  for (Blob* b : {&with_cap, &piece, &other}) b->part_of = 0;
+  with_cap.rejoins = 2;
+  EXPECT_EQ(classify(h, {no_model, with_cap, piece, other}, -0.4), (Names{"ball/red", "ball/red"}));
+  const Objects* objects = h.out<Objects>("objects");
+  ASSERT_TRUE(objects && objects->size() == 2);
+  EXPECT_EQ((*objects)[0].size, 600) << "the reading with its cap, not the piece again";
+  EXPECT_EQ((*objects)[1].size, 400) << "another part of the blob is another object";
+  EXPECT_FALSE((*objects)[0].rejoins) << "rejoins indexes blobs, not objects";
+  // When the reading with the cap fits no model, the piece is read.
+  with_cap.eccentricity = 3.0;
+  EXPECT_EQ(classify(h, {no_model, with_cap, piece}, -0.4), (Names{"ball/red"}));
+  EXPECT_EQ(h.out<Objects>("objects")->front().size, 500);
+}
+
 TEST_F(ClassifyObjectsTest, TheObjectListChangesLive) {
   NodeHarness h = classifier(json::parse(R"([{"type": "ball", "color": "red"}])"));
   const Blobs blobs{make_blob("red", 500), make_blob("yellow", 500, 2.0, {0, 0, 20, 40})};
