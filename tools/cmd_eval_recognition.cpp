@@ -101,7 +101,9 @@ void add_eval_recognition(CLI::App& app, GlobalOptions& g) {
       ->check(CLI::Range(0, 1000000));
   cmd->add_option("--robot", a->robot, "robot description (default: graphs/robots/b21.json beside the graph's folder)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--out", a->out, "scratch folder for the runs' files")->capture_default_str();
+  cmd->add_option("--out", a->out,
+                  "scratch folder for the runs' files (each process works in a folder of its own in it)")
+      ->capture_default_str();
   cmd->add_option("--dump", a->dump,
                   "keep every run's scenario, ground truth per frame and graph output (JSON lines) in this folder");
   cmd->add_option("--markdown", a->markdown, "also write the table as markdown to this file");

@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <unistd.h>
+
 #include "engine/graph.hpp"
 #include "engine/runtime.hpp"
 #include "hw/sim/ground_truth.hpp"
@@ -155,7 +157,8 @@ bool matches(const sim::ObjectInView& truth, const json& o, double grow) {
 
 // For tuning: the run's scenario, its ground truth per frame and every JSON-lines file the graph
 // wrote (objects, and whatever else a tracing graph logs), named after the scenario.
-void dump_run(const RecognitionOptions& opt, const json& scenario, const std::map<int64_t, Seen>& truth) {
+void dump_run(const RecognitionOptions& opt, const fs::path& scratch, const json& scenario,
+              const std::map<int64_t, Seen>& truth) {
   fs::create_directories(opt.dump);
   const std::string stem = (opt.dump / scenario["name"].get<std::string>()).string();
   std::ofstream(stem + ".scenario.json") << scenario.dump() << "\n";
@@ -173,10 +176,27 @@ void dump_run(const RecognitionOptions& opt, const json& scenario, const std::ma
                          {"distance", o.distance}});
     t << json{{"seq", seq}, {"objects", objects}}.dump() << "\n";
   }
-  for (const auto& e : fs::directory_iterator(opt.scratch))
+  for (const auto& e : fs::directory_iterator(scratch))
     if (e.path().extension() == ".jsonl")
       fs::copy_file(e.path(), stem + "." + e.path().filename().string(), fs::copy_options::overwrite_existing);
 }
+
+// A folder of this process's own under the scratch folder, removed when done: two evaluations
+// started with one --out (the benchmark split over two processes) would otherwise read each
+// other's half-written graph output.
+struct OwnScratch {
+  fs::path path;
+  explicit OwnScratch(const fs::path& under) : path(under / ("pid-" + std::to_string(::getpid()))) {
+    fs::remove_all(path);  // left by an earlier process of this id that was killed
+    fs::create_directories(path);
+  }
+  ~OwnScratch() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+  OwnScratch(const OwnScratch&) = delete;
+  OwnScratch& operator=(const OwnScratch&) = delete;
+};
 
 }  // namespace
 
@@ -184,8 +204,9 @@ std::vector<SpeedResult> run_recognition(const Registry& registry, const Recogni
   std::vector<SpeedResult> results;
   const fs::path robot =
       opt.robot.empty() ? fs::absolute(opt.graph).parent_path().parent_path() / "robots" / "b21.json" : opt.robot;
-  fs::create_directories(opt.scratch);
-  const fs::path objects_file = opt.scratch / "objects.jsonl";
+  const OwnScratch own(opt.scratch);
+  const fs::path& scratch = own.path;
+  const fs::path objects_file = scratch / "objects.jsonl";
   for (size_t si = 0; si < opt.speeds.size(); ++si) {
     SpeedResult res;
     res.speed = opt.speeds[si];
@@ -193,13 +214,13 @@ std::vector<SpeedResult> run_recognition(const Registry& registry, const Recogni
     for (int run = 0; run < opt.runs; ++run) {
       const uint64_t seed = opt.seed * 1000003ull + si * 10007ull + static_cast<uint64_t>(opt.first_run + run);
       const json scenario = recognition_scenario(res.speed, seed, robot.string());
-      auto sr = sim::load_scenario_text(scenario.dump(), scenario["name"].get<std::string>() + ".json", opt.scratch);
+      auto sr = sim::load_scenario_text(scenario.dump(), scenario["name"].get<std::string>() + ".json", scratch);
       if (!sr.ok())
         throw std::runtime_error("scenario " + scenario["name"].get<std::string>() + ": " + format(sr.errors.front()));
       auto world = std::make_shared<sim::World>(std::move(sr.scenario));
       world->set_duration(kSetup.seconds);
       LoadOptions load;
-      load.args["out"] = opt.scratch.string();
+      load.args["out"] = scratch.string();
       LoadResult lr = load_graph_file(opt.graph, load);
       if (lr.ok()) lr.errors = validate_graph(lr.graph, registry);
       if (!lr.ok()) throw std::runtime_error(format(lr.errors.front()));
@@ -253,7 +274,7 @@ std::vector<SpeedResult> run_recognition(const Registry& registry, const Recogni
           }
         }
       }
-      if (!opt.dump.empty()) dump_run(opt, scenario, truth);
+      if (!opt.dump.empty()) dump_run(opt, scratch, scenario, truth);
       res.frames += static_cast<int64_t>(truth.size());
       res.in_view += static_cast<int64_t>(in_view.size());
       res.recognised += static_cast<int64_t>(recognised.size());

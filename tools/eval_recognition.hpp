@@ -65,7 +65,7 @@ struct SpeedResult {
 
 struct RecognitionOptions {
   std::filesystem::path graph;    // the recognition graph (sim.camera → ... → an `objects` jsonl sink)
-  std::filesystem::path scratch;  // a folder for each run's files
+  std::filesystem::path scratch;  // each run's files go to a folder of the process's own in it
   std::filesystem::path robot;  // robot description (absolute); empty: graphs/robots/b21.json beside the graph's folder
   std::vector<double> speeds{0, 0.1, 0.2, 0.3};
   int runs = 160;

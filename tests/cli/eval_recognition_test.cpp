@@ -2,6 +2,8 @@
 // run per speed, the same numbers on every run, objects in view in every run, and the
 // recognition pipeline finding some of them. The full benchmark (160 runs per speed) is
 // `tools/dev bench`.
+#include <filesystem>
+#include <fstream>
 #include <regex>
 #include <sstream>
 
@@ -63,8 +65,15 @@ TEST(EvalRecognition, SmokeRunIsDeterministicAndFindsTheObjects) {
     EXPECT_LE(row.whole_recognised, row.whole);
     EXPECT_LE(row.whole_recognised, row.recognised);
   }
+  // Another evaluation's half-written output in the same --out (the benchmark split over two
+  // processes): each process works in a folder of its own and removes it when done.
+  const auto foreign = dir.path() / "objects.jsonl";
+  { std::ofstream(foreign) << R"({"port":"objects","value":[{"bbox":[1,)"; }
   auto b = test::run_fovea(args, test::Streams::separate);
-  ASSERT_EQ(b.exit_code, 0);
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  EXPECT_TRUE(std::filesystem::exists(foreign)) << "another process's file is left alone";
+  for (const auto& e : std::filesystem::directory_iterator(dir.path()))
+    EXPECT_EQ(e.path(), foreign) << "the run's own folder is removed";
   auto r2 = rows(b.out);
   ASSERT_EQ(r2.size(), 2u);
   for (size_t i = 0; i < r.size(); ++i) {
