@@ -1,5 +1,6 @@
 #include "operators/classify/objects.hpp"
 
+#include <algorithm>
 #include <set>
 
 #include "operators/classify/object_geometry.hpp"
@@ -76,14 +77,19 @@ std::optional<std::string> ClassifyObjects::classify(const Blob& blob, double ti
     return std::nullopt;
   }
   // Several types may be asked for: the blob must fit exactly one model of the whole base.
+  const ObjectModel* fit = only_fit(blob, tilt);
+  if (fit && requested(fit->type)) return fit->type;
+  return std::nullopt;
+}
+
+const ObjectModel* ClassifyObjects::only_fit(const Blob& blob, double tilt) const {
   const ObjectModel* fit = nullptr;
   for (const auto& [type, model] : base_.models) {
     if (!model.has_color(blob.color) || !model.fits(blob, tilt)) continue;
-    if (fit) return std::nullopt;  // ambiguous
+    if (fit) return nullptr;  // ambiguous
     fit = &model;
   }
-  if (fit && requested(fit->type)) return fit->type;
-  return std::nullopt;
+  return fit;
 }
 
 void ClassifyObjects::process(Context& ctx) {
@@ -103,6 +109,15 @@ void ClassifyObjects::process(Context& ctx) {
   const auto index_in = [&](const std::optional<int>& k) {
     return k && *k >= 0 && static_cast<size_t>(*k) < blobs->size();
   };
+  // A blob that fits one model whole while a part cut from it fits another alone is ambiguous,
+  // as a blob that fits two models is (one object, or two?): neither it nor its parts are named.
+  // (A red ball's edge beside a red cylinder: the union is a block, its larger part the cylinder.)
+  // Not with a single type asked for, which reads the blob against that model only.
+  std::vector<std::set<std::string>> part_fits(blobs->size());
+  if (!single_)
+    for (const Blob& b : *blobs)
+      if (index_in(b.part_of))
+        if (const ObjectModel* m = only_fit(b, tilt)) part_fits[static_cast<size_t>(*b.part_of)].insert(m->type);
   for (bool parts : {false, true})
     for (size_t i = 0; i < blobs->size(); ++i) {
       const Blob& b = (*blobs)[i];
@@ -112,6 +127,9 @@ void ClassifyObjects::process(Context& ctx) {
       std::optional<std::string> type = classify(b, tilt);
       if (!type) continue;
       named[part ? piece : i] = 1;
+      const auto& others = part_fits[i];
+      if (!part && std::any_of(others.begin(), others.end(), [&](const std::string& t) { return t != *type; }))
+        continue;  // ambiguous: named[i] keeps its parts from being read
       Object o{b, *type};
       o.part_of.reset();  // indices into the blobs, not the objects
       o.rejoins.reset();

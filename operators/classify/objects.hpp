@@ -20,7 +20,9 @@
 // unless the object list asks for a single type (then only that model is tried). A blob with
 // `part_of` (cut from a blob by blob.extract's split_solidity) is tried only when the blob it was
 // cut from was not named, and a part with `rejoins` (that part with its caps put back) and the
-// part it rejoins are one piece: only the first of the two named is an object.
+// part it rejoins are one piece: only the first of the two named is an object. A blob that fits
+// one model while a part of it fits another alone is ambiguous (one object or two?): neither it
+// nor its parts are named (unless the object list asks for a single type).
 
 #include <optional>
 
@@ -45,6 +47,8 @@ class ClassifyObjects final : public Node {
 
  private:
   void set_object_list(const json& list);
+  // The one model of the whole base the blob fits at this tilt; nullptr when none or several do.
+  const ObjectModel* only_fit(const Blob& blob, double tilt) const;
 
   ModelBase base_;
   std::vector<ObjectRequest> requests_;

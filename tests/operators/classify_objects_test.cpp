@@ -123,6 +123,27 @@ TEST_F(ClassifyObjectsTest, APartAndItsRejoinedReadingAreOneObject) {
   EXPECT_EQ(h.out<Objects>("objects")->front().size, 500);
 }
 
+TEST_F(ClassifyObjectsTest, AWholeThatIsOneTypeWhilePartOfItIsAnotherIsAmbiguous) {
+  // The whole blob fits the trashcan only, a part cut from it the ball only: one trashcan, or a
+  // ball beside something? Like a blob that fits two models, it is not named, nor are its parts.
+  NodeHarness h = classifier(json::parse(R"([{"type": "notype", "color": "nocolor"}])"));
+  const Blob whole = make_blob("blue", 3000, 2.0, {100, 100, 40, 80});
+  Blob ball_part = make_blob("blue", 500), nothing_part = make_blob("blue", 5000, 3.0),
+       trashcan_part = make_blob("blue", 2000, 1.8, {100, 130, 30, 50});
+  for (Blob* b : {&ball_part, &nothing_part, &trashcan_part}) b->part_of = 0;
+  EXPECT_EQ(classify(h, {whole}, -0.4), Names{"trashcan/blue"});
+  EXPECT_EQ(classify(h, {whole, ball_part}, -0.4), Names{});
+  EXPECT_EQ(classify(h, {whole, nothing_part, trashcan_part}, -0.4), Names{"trashcan/blue"})
+      << "parts that fit nothing, or the whole's own type, leave the whole its reading";
+  // A part of an unasked type counts too: the base as a whole decides what the blob may be.
+  NodeHarness trashcans_and_red_balls =
+      classifier(json::parse(R"([{"type": "trashcan", "color": "blue"}, {"type": "ball", "color": "red"}])"));
+  EXPECT_EQ(classify(trashcans_and_red_balls, {whole, ball_part}, -0.4), Names{});
+  // Asked for one type only, the blob is read against that model alone.
+  NodeHarness trashcans = classifier(json::parse(R"([{"type": "trashcan", "color": "blue"}])"));
+  EXPECT_EQ(classify(trashcans, {whole, ball_part}, -0.4), Names{"trashcan/blue"});
+}
+
 TEST_F(ClassifyObjectsTest, TheObjectListChangesLive) {
   NodeHarness h = classifier(json::parse(R"([{"type": "ball", "color": "red"}])"));
   const Blobs blobs{make_blob("red", 500), make_blob("yellow", 500, 2.0, {0, 0, 20, 40})};
