@@ -51,7 +51,7 @@ struct Blob {
   std::optional<double> notch;       // deepest notch of the outline / sqrt(size), >= 0 (blob.extract)
   std::optional<double> side_cover;  // fraction of its rows on one side a nearer object hides, 0–1 (blob.extract)
   std::optional<int> part_of;        // a part cut from the blob at this index of the same list
-  std::optional<int> rejoins;        // a part that is the part at this index with the pieces cut off its top
+  std::optional<int> rejoins;        // the part at this index of the same blob with the pieces cut off its top put back
 };
 using Blobs = std::vector<Blob>;
 json to_json(const Blob& b);

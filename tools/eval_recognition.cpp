@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <random>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -186,9 +187,11 @@ void dump_run(const RecognitionOptions& opt, const fs::path& scratch, const json
 // other's half-written graph output.
 struct OwnScratch {
   fs::path path;
-  explicit OwnScratch(const fs::path& under) : path(under / ("pid-" + std::to_string(::getpid()))) {
-    fs::remove_all(path);  // left by an earlier process of this id that was killed
-    fs::create_directories(path);
+  explicit OwnScratch(const fs::path& under) {
+    fs::create_directories(under);
+    std::random_device random;  // the pid alone may repeat (a killed run's folder, containers)
+    do path = under / ("pid-" + std::to_string(::getpid()) + "-" + std::to_string(random() % 100000));
+    while (!fs::create_directory(path));
   }
   ~OwnScratch() {
     std::error_code ec;

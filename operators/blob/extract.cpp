@@ -248,9 +248,10 @@ struct Cut {
 };
 
 // The largest component of `side` (a mask of the region's size, the region's top-left pixel at
-// `origin` in the frame) as a part of the blob `whole`; nullopt when it is too small or its foot
-// is hidden. A part whose foot stands on another mask, or on the rest of the blob, is behind it:
-// like a blob with a hidden foot it is dropped, the latter into `caps` (when given).
+// `origin` in the frame) as a part of the blob `whole`; nullopt when it is too small, its foot is
+// hidden or (`side_cols`) its side. A part whose foot stands on another mask, or on the rest of
+// the blob, is behind it: like a blob with a hidden foot it is dropped, the latter into `caps`
+// (when given).
 std::optional<Piece> side_part(const cv::Mat& side, const cv::Mat& whole, cv::Point origin, const Masks& masks,
                                size_t index, const BlobLimits& limits, std::vector<cv::Mat>* caps) {
   std::vector<RunComponent> comps;

@@ -102,41 +102,61 @@ void ClassifyObjects::process(Context& ctx) {
 
   // Whole blobs first; a part (blob.extract's split) only when nothing of its blob was named:
   // the parts are a second reading of a blob that fits no model, not more objects beside it. A
-  // part with its caps put back (`rejoins`) and that part are two readings of one piece: the
-  // first named (the larger, which comes first) is the only one.
+  // part with its caps put back (`rejoins`, a part of the same blob) and that part are two
+  // readings of one piece: the first named (the larger, which comes first) is the only one.
   Objects out;
-  std::vector<char> named(blobs->size(), 0);
+  std::vector<char> named(blobs->size(), 0);  // a whole named (or ambiguous), or a piece read
   const auto index_in = [&](const std::optional<int>& k) {
     return k && *k >= 0 && static_cast<size_t>(*k) < blobs->size();
   };
-  // A blob that fits one model whole while a part cut from it fits another alone is ambiguous,
-  // as a blob that fits two models is (one object, or two?): neither it nor its parts are named.
-  // (A red ball's edge beside a red cylinder: the union is a block, its larger part the cylinder.)
-  // Not with a single type asked for, which reads the blob against that model only.
+  const auto piece_of = [&](size_t i, const Blob& b) {
+    if (!index_in(b.rejoins)) return i;
+    const auto k = static_cast<size_t>(*b.rejoins);
+    return (*blobs)[k].part_of == b.part_of ? k : i;
+  };
+  const auto name = [&](const Blob& b, const std::string& type) {
+    Object o{b, type};
+    o.part_of.reset();  // indices into the blobs, not the objects
+    o.rejoins.reset();
+    if (view) locate_object(o, *view, pose);
+    ctx.emit("object.found", to_json(o));
+    out.push_back(std::move(o));
+  };
+  // A blob that fits one model of the base while a part cut from it fits another alone is
+  // ambiguous, as a blob that fits two models is (one object, or two?): neither it nor its parts
+  // are named, whichever types the list asks for. (A red ball's edge beside a red cylinder: the
+  // union is a block, its larger part the cylinder.) Not with a single type asked for, which
+  // reads a blob against that model only. A blob that fits two models has its parts read.
   std::vector<std::set<std::string>> part_fits(blobs->size());
   if (!single_)
     for (const Blob& b : *blobs)
       if (index_in(b.part_of))
         if (const ObjectModel* m = only_fit(b, tilt)) part_fits[static_cast<size_t>(*b.part_of)].insert(m->type);
-  for (bool parts : {false, true})
-    for (size_t i = 0; i < blobs->size(); ++i) {
-      const Blob& b = (*blobs)[i];
-      const bool part = index_in(b.part_of);
-      const size_t piece = index_in(b.rejoins) ? static_cast<size_t>(*b.rejoins) : i;
-      if (part != parts || (part && (named[static_cast<size_t>(*b.part_of)] || named[piece]))) continue;
-      std::optional<std::string> type = classify(b, tilt);
-      if (!type) continue;
-      named[part ? piece : i] = 1;
+  for (size_t i = 0; i < blobs->size(); ++i) {
+    const Blob& b = (*blobs)[i];
+    if (index_in(b.part_of)) continue;
+    if (const ObjectModel* fit = single_ ? nullptr : only_fit(b, tilt)) {
       const auto& others = part_fits[i];
-      if (!part && std::any_of(others.begin(), others.end(), [&](const std::string& t) { return t != *type; }))
-        continue;  // ambiguous: named[i] keeps its parts from being read
-      Object o{b, *type};
-      o.part_of.reset();  // indices into the blobs, not the objects
-      o.rejoins.reset();
-      if (view) locate_object(o, *view, pose);
-      ctx.emit("object.found", to_json(o));
-      out.push_back(std::move(o));
+      if (std::any_of(others.begin(), others.end(), [&](const std::string& t) { return t != fit->type; })) {
+        named[i] = 1;  // ambiguous: its parts are not read either
+        continue;
+      }
     }
+    if (std::optional<std::string> type = classify(b, tilt)) {
+      named[i] = 1;
+      name(b, *type);
+    }
+  }
+  for (size_t i = 0; i < blobs->size(); ++i) {
+    const Blob& b = (*blobs)[i];
+    if (!index_in(b.part_of)) continue;
+    const size_t piece = piece_of(i, b);
+    if (named[static_cast<size_t>(*b.part_of)] || named[piece]) continue;
+    if (std::optional<std::string> type = classify(b, tilt)) {
+      named[piece] = 1;
+      name(b, *type);
+    }
+  }
   ctx.out(kObjects, std::move(out));
 }
 

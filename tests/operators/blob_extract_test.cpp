@@ -332,9 +332,9 @@ TEST(BlobExtract, SplitCutsTwoOverlappingObjectsOfOneColourAtTheirNotches) {
 }
 
 TEST(BlobExtract, SplitPutsABottlesNeckBackOnItsBody) {
-  // A bottle (neck 8 × 16 px over a body 21 × 54) beside a ball of its colour that overlaps the
-  // body's side from row 81 to 99. The deepest notches closest together are the shoulders: the
-  // first cut takes the neck off (a cap, its foot on the rest of the blob), the second parts the
+  // A bottle (neck 8 × 16 px over a body 21 × 54) beside a ball of its colour whose left edge
+  // overlaps the body's right side from row 75 to 93, next to the shoulder. The deepest notches closest together are
+  // the shoulders: the first cut takes the neck off (a cap, its foot on the rest of the blob), the second parts the
   // body from the ball. The neck put back on the body gives the bottle whole.
   cv::Mat m = blank();
   m(cv::Rect(103, 60, 8, 16)).setTo(255);
@@ -359,7 +359,28 @@ TEST(BlobExtract, SplitPutsABottlesNeckBackOnItsBody) {
   EXPECT_NEAR(ball->eccentricity, 1.0, 0.1);
   // Without the foot rule nothing is dropped as a cap: the neck is a part of its own.
   const Blobs free = extract({{"green", m}}, {{"split_solidity", 0.92}});
-  EXPECT_TRUE(std::none_of(free.begin(), free.end(), [](const Blob& x) { return x.part_of && x.bbox[3] == 70; }));
+  EXPECT_TRUE(std::any_of(free.begin(), free.end(), [](const Blob& x) {
+    return x.part_of && x.bbox[1] == 60 && x.bbox[3] < 20;
+  })) << "the neck";
+  EXPECT_TRUE(std::none_of(free.begin(), free.end(),
+                           [](const Blob& x) { return x.rejoins || (x.part_of && x.bbox[3] == 70); }));
+  // Two such blobs: each second reading names a part of its own blob, which it contains.
+  cv::Mat two = m.clone();
+  m(cv::Rect(90, 55, 75, 80)).copyTo(two(cv::Rect(200, 105, 75, 80)));
+  const Blobs both = extract({{"green", two}}, {{"split_solidity", 0.92}, {"foot_rows", 4}});
+  int rejoined = 0;
+  for (const Blob& x : both) {
+    if (!x.rejoins) continue;
+    ++rejoined;
+    ASSERT_LT(static_cast<size_t>(*x.rejoins), both.size());
+    const Blob& y = both[static_cast<size_t>(*x.rejoins)];
+    EXPECT_EQ(y.part_of, x.part_of);
+    EXPECT_FALSE(y.rejoins);
+    EXPECT_LT(y.size, x.size);
+    EXPECT_GE(y.bbox[0], x.bbox[0]);
+    EXPECT_GT(y.bbox[1], x.bbox[1]) << "the cap is on top";
+  }
+  EXPECT_EQ(rejoined, 2);
 }
 
 TEST(BlobExtract, SplitLeavesSolidBlobsAndIsOffByDefault) {

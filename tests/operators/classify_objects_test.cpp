@@ -117,7 +117,11 @@ TEST_F(ClassifyObjectsTest, APartAndItsRejoinedReadingAreOneObject) {
   EXPECT_EQ((*objects)[0].size, 600) << "the reading with its cap, not the piece again";
   EXPECT_EQ((*objects)[1].size, 400) << "another part of the blob is another object";
   EXPECT_FALSE((*objects)[0].rejoins) << "rejoins indexes blobs, not objects";
+  // A rejoins that names no part of the same blob (here the whole) is no second reading.
+  with_cap.rejoins = 0;
+  EXPECT_EQ(classify(h, {no_model, with_cap, piece}, -0.4), (Names{"ball/red", "ball/red"}));
   // When the reading with the cap fits no model, the piece is read.
+  with_cap.rejoins = 2;
   with_cap.eccentricity = 3.0;
   EXPECT_EQ(classify(h, {no_model, with_cap, piece}, -0.4), (Names{"ball/red"}));
   EXPECT_EQ(h.out<Objects>("objects")->front().size, 500);
@@ -135,10 +139,15 @@ TEST_F(ClassifyObjectsTest, AWholeThatIsOneTypeWhilePartOfItIsAnotherIsAmbiguous
   EXPECT_EQ(classify(h, {whole, ball_part}, -0.4), Names{});
   EXPECT_EQ(classify(h, {whole, nothing_part, trashcan_part}, -0.4), Names{"trashcan/blue"})
       << "parts that fit nothing, or the whole's own type, leave the whole its reading";
-  // A part of an unasked type counts too: the base as a whole decides what the blob may be.
+  // A part of an unasked type counts too, and so does an unasked whole: the base as a whole
+  // decides what the blob may be.
   NodeHarness trashcans_and_red_balls =
       classifier(json::parse(R"([{"type": "trashcan", "color": "blue"}, {"type": "ball", "color": "red"}])"));
   EXPECT_EQ(classify(trashcans_and_red_balls, {whole, ball_part}, -0.4), Names{});
+  NodeHarness balls_and_balloons =
+      classifier(json::parse(R"([{"type": "ball", "color": "blue"}, {"type": "balloon", "color": "red"}])"));
+  EXPECT_EQ(classify(balls_and_balloons, {whole, ball_part}, -0.4), Names{})
+      << "the whole, a trashcan nobody asked for, still makes its ball part ambiguous";
   // Asked for one type only, the blob is read against that model alone.
   NodeHarness trashcans = classifier(json::parse(R"([{"type": "trashcan", "color": "blue"}])"));
   EXPECT_EQ(classify(trashcans, {whole, ball_part}, -0.4), Names{"trashcan/blue"});
