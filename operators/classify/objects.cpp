@@ -67,6 +67,10 @@ void ClassifyObjects::set_object_list(const json& list) {
 }
 
 std::optional<std::string> ClassifyObjects::classify(const Blob& blob, double tilt) const {
+  return classify(blob, tilt, single_ ? nullptr : only_fit(blob, tilt));
+}
+
+std::optional<std::string> ClassifyObjects::classify(const Blob& blob, double tilt, const ObjectModel* fit) const {
   auto requested = [&](const std::string& type) {
     for (const auto& q : requests_)
       if (q.matches(type, blob.color)) return true;
@@ -77,7 +81,6 @@ std::optional<std::string> ClassifyObjects::classify(const Blob& blob, double ti
     return std::nullopt;
   }
   // Several types may be asked for: the blob must fit exactly one model of the whole base.
-  const ObjectModel* fit = only_fit(blob, tilt);
   if (fit && requested(fit->type)) return fit->type;
   return std::nullopt;
 }
@@ -127,22 +130,25 @@ void ClassifyObjects::process(Context& ctx) {
   // are named, whichever types the list asks for. (A red ball's edge beside a red cylinder: the
   // union is a block, its larger part the cylinder.) Not with a single type asked for, which
   // reads a blob against that model only. A blob that fits two models has its parts read.
+  std::vector<const ObjectModel*> fits(blobs->size(), nullptr);  // each blob's one model of the base
   std::vector<std::set<std::string>> part_fits(blobs->size());
   if (!single_)
-    for (const Blob& b : *blobs)
-      if (index_in(b.part_of))
-        if (const ObjectModel* m = only_fit(b, tilt)) part_fits[static_cast<size_t>(*b.part_of)].insert(m->type);
+    for (size_t i = 0; i < blobs->size(); ++i) {
+      const Blob& b = (*blobs)[i];
+      fits[i] = only_fit(b, tilt);
+      if (fits[i] && index_in(b.part_of)) part_fits[static_cast<size_t>(*b.part_of)].insert(fits[i]->type);
+    }
   for (size_t i = 0; i < blobs->size(); ++i) {
     const Blob& b = (*blobs)[i];
     if (index_in(b.part_of)) continue;
-    if (const ObjectModel* fit = single_ ? nullptr : only_fit(b, tilt)) {
+    if (const ObjectModel* fit = fits[i]) {
       const auto& others = part_fits[i];
       if (std::any_of(others.begin(), others.end(), [&](const std::string& t) { return t != fit->type; })) {
         named[i] = 1;  // ambiguous: its parts are not read either
         continue;
       }
     }
-    if (std::optional<std::string> type = classify(b, tilt)) {
+    if (std::optional<std::string> type = classify(b, tilt, fits[i])) {
       named[i] = 1;
       name(b, *type);
     }
@@ -152,7 +158,7 @@ void ClassifyObjects::process(Context& ctx) {
     if (!index_in(b.part_of)) continue;
     const size_t piece = piece_of(i, b);
     if (named[static_cast<size_t>(*b.part_of)] || named[piece]) continue;
-    if (std::optional<std::string> type = classify(b, tilt)) {
+    if (std::optional<std::string> type = classify(b, tilt, fits[i])) {
       named[piece] = 1;
       name(b, *type);
     }

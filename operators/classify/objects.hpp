@@ -49,6 +49,8 @@ class ClassifyObjects final : public Node {
   void set_object_list(const json& list);
   // The one model of the whole base the blob fits at this tilt; nullptr when none or several do.
   const ObjectModel* only_fit(const Blob& blob, double tilt) const;
+  // classify() with the blob's only_fit known (unused when the list names a single type).
+  std::optional<std::string> classify(const Blob& blob, double tilt, const ObjectModel* fit) const;
 
   ModelBase base_;
   std::vector<ObjectRequest> requests_;
